@@ -1,0 +1,43 @@
+#pragma once
+// Sphere covers of robot links (formats.md, "Sphere cover"): spheres in each link's frame whose
+// union contains the link's mesh surface up to `tolerance_m`, on the conservative side.
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "tangent/constraints/diagnostic.hpp"
+
+namespace tangent::constraints {
+
+struct Sphere {
+  Eigen::Vector3d center_link_m = Eigen::Vector3d::Zero();  // in the link frame
+  double radius_m = 0.0;
+};
+
+struct LinkSpheres {
+  std::string link;
+  std::vector<Sphere> spheres;
+};
+
+struct SphereCover {
+  std::string robot;
+  std::string source_urdf;
+  std::string source_meshes;  // "collision" or "visual"
+  double tolerance_m = 0.0;
+  std::vector<LinkSpheres> links;
+
+  std::size_t sphereCount() const;
+  const LinkSpheres* find(const std::string& link) const;  // nullptr when absent
+};
+
+inline constexpr const char* kSphereCoverFormat = "tangent/spheres";
+inline constexpr int kSphereCoverVersion = 1;
+
+Result<SphereCover> parseSphereCover(const std::string& text, const std::string& filename);
+Result<SphereCover> readSphereCover(const std::string& path);
+std::string writeSphereCover(const SphereCover& cover);
+Diagnostics saveSphereCover(const SphereCover& cover, const std::string& path);
+
+}  // namespace tangent::constraints

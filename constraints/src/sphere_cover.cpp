@@ -1,0 +1,108 @@
+#include "tangent/constraints/sphere_cover.hpp"
+
+#include <set>
+
+#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/constraints/detail/yaml_writer.hpp"
+
+namespace tangent::constraints {
+
+std::size_t SphereCover::sphereCount() const {
+  std::size_t n = 0;
+  for (const auto& l : links) n += l.spheres.size();
+  return n;
+}
+
+const LinkSpheres* SphereCover::find(const std::string& link) const {
+  for (const auto& l : links)
+    if (l.link == link) return &l;
+  return nullptr;
+}
+
+Result<SphereCover> parseSphereCover(const std::string& text, const std::string& filename) {
+  using detail::YamlNode;
+  Diagnostics errors;
+  detail::YamlReader r(filename, &errors);
+  auto root = r.parse(text);
+  if (!root) return errors;
+  r.header(*root, kSphereCoverFormat, kSphereCoverVersion);
+
+  SphereCover cover;
+  if (auto v = r.string(r.required(*root, "robot"))) cover.robot = *v;
+  if (auto src = r.optional(*root, "source"); src.present() && r.expectMap(src)) {
+    if (auto n = r.optional(src, "urdf"); n.present()) {
+      if (auto v = r.string(n)) cover.source_urdf = *v;
+    }
+    if (auto n = r.optional(src, "meshes"); n.present()) {
+      if (auto v = r.string(n)) cover.source_meshes = *v;
+    }
+    if (auto n = r.optional(src, "tolerance"); n.present()) {
+      if (auto v = r.nonNegative(n)) cover.tolerance_m = *v;
+    }
+  }
+  std::set<std::string> seen;
+  const YamlNode links = r.required(*root, "links");
+  for (const auto& item : r.items(links)) {
+    if (!r.expectMap(item)) continue;
+    LinkSpheres ls;
+    const YamlNode link_node = r.required(item, "link");
+    if (auto v = r.string(link_node)) {
+      ls.link = *v;
+      if (!seen.insert(ls.link).second) r.error(link_node, "duplicate link '" + ls.link + "'");
+    }
+    for (const auto& s : r.items(r.required(item, "spheres"))) {
+      if (!r.expectMap(s)) continue;
+      auto c = r.vector3(r.required(s, "center"));
+      auto rad = r.positive(r.required(s, "radius"));
+      if (c && rad) ls.spheres.push_back({*c, *rad});
+    }
+    cover.links.push_back(std::move(ls));
+  }
+  if (!errors.empty()) return errors;
+  return cover;
+}
+
+Result<SphereCover> readSphereCover(const std::string& path) {
+  Diagnostics errors;
+  auto text = detail::readTextFile(path, &errors);
+  if (!text) return errors;
+  return parseSphereCover(*text, path);
+}
+
+std::string writeSphereCover(const SphereCover& cover) {
+  using namespace detail;
+  YamlOut out;
+  out.field("format", kSphereCoverFormat).field("version", std::to_string(kSphereCoverVersion));
+  out.field("robot", yamlString(cover.robot));
+  out.open("source");
+  if (!cover.source_urdf.empty()) out.field("urdf", yamlString(cover.source_urdf));
+  if (!cover.source_meshes.empty()) out.field("meshes", yamlString(cover.source_meshes));
+  out.field("tolerance", yamlNumber(cover.tolerance_m));
+  out.close();
+  if (cover.links.empty()) {
+    out.field("links", "[]");
+  } else {
+    out.open("links");
+    for (const auto& l : cover.links) {
+      out.item().field("link", yamlString(l.link));
+      if (l.spheres.empty()) {
+        out.field("spheres", "[]");
+      } else {
+        out.open("spheres");
+        for (const auto& s : l.spheres)
+          out.element("{center: " + yamlVector(s.center_link_m) +
+                      ", radius: " + yamlNumber(s.radius_m) + "}");
+        out.close();
+      }
+      out.close();
+    }
+    out.close();
+  }
+  return out.str();
+}
+
+Diagnostics saveSphereCover(const SphereCover& cover, const std::string& path) {
+  return detail::writeTextFileAtomic(path, writeSphereCover(cover));
+}
+
+}  // namespace tangent::constraints

@@ -1,0 +1,262 @@
+#include "tangent/perception/scene_description.hpp"
+
+#include <filesystem>
+#include <set>
+
+#include "tangent/calib/camera_io.hpp"
+#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/constraints/detail/yaml_writer.hpp"
+
+namespace tangent::perception {
+namespace {
+
+namespace fs = std::filesystem;
+using detail::YamlNode;
+using detail::YamlReader;
+
+bool readDistortion(YamlReader& r, const YamlNode& n, calib::CameraModel* cam) {
+  if (!r.expectMap(n)) return false;
+  const YamlNode model = r.required(n, "model");
+  auto m = r.string(model);
+  if (!m) return false;
+  if (*m == "none") {
+    cam->distortion_model = calib::DistortionModel::kNone;
+    return true;
+  }
+  if (*m != "plumb_bob") {
+    r.error(model, "unknown distortion model '" + *m + "' (expected plumb_bob or none)");
+    return false;
+  }
+  const YamlNode coeffs = r.required(n, "coeffs");
+  if (coeffs.present() && coeffs.node.IsSequence() && coeffs.node.size() == 4) {
+    auto c = r.numbers(coeffs, 4);  // k3 omitted: zero
+    if (!c) return false;
+    cam->distortion = {(*c)[0], (*c)[1], (*c)[2], (*c)[3], 0.0};
+  } else {
+    auto c = r.numbers(coeffs, 5);
+    if (!c) return false;
+    cam->distortion = {(*c)[0], (*c)[1], (*c)[2], (*c)[3], (*c)[4]};
+  }
+  cam->distortion_model = calib::DistortionModel::kPlumbBob;
+  return true;
+}
+
+std::optional<SceneCamera> readCamera(YamlReader& r, const YamlNode& n, const std::string& root_dir) {
+  if (!r.expectMap(n)) return std::nullopt;
+  const std::size_t before = r.errorCount();
+  SceneCamera cam;
+  if (auto v = r.string(r.required(n, "name"))) cam.model.name = *v;
+  const YamlNode K = r.optional(n, "K");
+  const YamlNode file = r.optional(n, "intrinsics");
+  const YamlNode width = r.optional(n, "width"), height = r.optional(n, "height");
+  if (K.present() && file.present()) {
+    r.error(file, "give either K (inline) or intrinsics (a file), not both");
+  } else if (file.present()) {
+    if (auto path = r.string(file)) {
+      cam.intrinsics_file = *path;
+      const fs::path full = fs::path(*path).is_absolute() ? fs::path(*path) : fs::path(root_dir) / *path;
+      const auto loaded = calib::readIntrinsics(full.lexically_normal().string());
+      if (const auto* err = std::get_if<calib::FileError>(&loaded)) {
+        r.error(file, "cannot use intrinsics file: " + err->str());
+      } else {
+        const std::string name = cam.model.name;
+        cam.model = std::get<calib::CameraModel>(loaded);
+        cam.model.name = name;
+        cam.model.T_base_camera.setIdentity();
+        // sizes given beside a file must agree with it
+        for (const auto& [node, value] : {std::pair{width, cam.model.width}, {height, cam.model.height}}) {
+          if (!node.present()) continue;
+          if (auto v = r.integer(node); v && *v != value)
+            r.error(node, "is " + std::to_string(*v) + " but the intrinsics file says " +
+                              std::to_string(value));
+        }
+      }
+    }
+  } else if (!K.present()) {
+    r.error(K, "missing required key (or give intrinsics: FILE)");
+  } else {
+    if (auto k = r.numbers(K, 9)) {
+      cam.model.K << (*k)[0], (*k)[1], (*k)[2], (*k)[3], (*k)[4], (*k)[5], (*k)[6], (*k)[7], (*k)[8];
+      if (!((*k)[0] > 0) || !((*k)[4] > 0)) {
+        r.error(K, "focal lengths fx (K[0]) and fy (K[4]) must be > 0");
+      } else if ((*k)[3] != 0 || (*k)[6] != 0 || (*k)[7] != 0 || (*k)[8] != 1) {
+        r.error(K, "must be [fx, s, cx, 0, fy, cy, 0, 0, 1] (row-major)");
+      }
+    }
+    for (const auto& [node, out] : {std::pair{r.required(n, "width"), &cam.model.width},
+                                    {r.required(n, "height"), &cam.model.height}}) {
+      if (auto v = r.integer(node)) {
+        if (*v < 1 || *v > 100000) {
+          r.error(node, "must be between 1 and 100000, got " + std::to_string(*v));
+        } else {
+          *out = static_cast<int>(*v);
+        }
+      }
+    }
+    if (auto d = r.optional(n, "distortion"); d.present()) readDistortion(r, d, &cam.model);
+  }
+  if (auto v = r.positive(r.required(n, "depth_scale"))) cam.depth_scale_m = *v;
+  if (auto T = r.transform(r.required(n, "T_base_camera"))) cam.model.T_base_camera = *T;
+  if (r.errorCount() != before) return std::nullopt;
+  return cam;
+}
+
+std::optional<SceneObject> readObject(YamlReader& r, const YamlNode& n) {
+  if (!r.expectMap(n)) return std::nullopt;
+  const std::size_t before = r.errorCount();
+  SceneObject o;
+  const YamlNode id = r.required(n, "id");
+  if (auto v = r.integer(id)) {
+    if (*v < 1 || *v > 65535) {
+      r.error(id, "must be between 1 and 65535 (0 is the background), got " + std::to_string(*v));
+    } else {
+      o.id = *v;
+    }
+  }
+  if (auto name = r.optional(n, "name"); name.present()) {
+    if (auto v = r.string(name)) o.name = *v;
+  } else {
+    o.name = "obj_" + std::to_string(o.id);
+  }
+  if (auto role = r.optional(n, "role"); role.present()) {
+    if (auto v = r.string(role)) {
+      if (*v == "obstacle") {
+        o.role = ObjectRole::kObstacle;
+      } else if (*v == "target") {
+        o.role = ObjectRole::kTarget;
+      } else if (*v == "ignore") {
+        o.role = ObjectRole::kIgnore;
+      } else {
+        r.error(role, "unknown role '" + *v + "' (expected obstacle, target or ignore)");
+      }
+    }
+  }
+  if (auto m = r.optional(n, "margin"); m.present()) {
+    if (auto v = r.nonNegative(m)) o.margin_m = *v;
+  }
+  if (r.errorCount() != before) return std::nullopt;
+  return o;
+}
+
+}  // namespace
+
+const char* toString(ObjectRole role) {
+  switch (role) {
+    case ObjectRole::kTarget: return "target";
+    case ObjectRole::kIgnore: return "ignore";
+    default: return "obstacle";
+  }
+}
+
+const SceneObject* SceneDescription::findObject(long long id) const {
+  for (const auto& o : objects)
+    if (o.id == id) return &o;
+  return nullptr;
+}
+
+ObjectRole SceneDescription::role(long long id) const {
+  const SceneObject* o = findObject(id);
+  return o ? o->role : ObjectRole::kObstacle;
+}
+
+Result<SceneDescription> parseSceneDescription(const std::string& text, const std::string& filename) {
+  Diagnostics errors;
+  YamlReader r(filename, &errors);
+  auto root = r.parse(text);
+  if (!root) return errors;
+  r.header(*root, kSceneFormat, kSceneVersion);
+
+  SceneDescription scene;
+  scene.root_dir = fs::path(filename).parent_path().string();
+  if (auto v = r.string(r.required(*root, "frame"))) scene.frame = *v;
+
+  const YamlNode cameras = r.required(*root, "cameras");
+  std::set<std::string> names;
+  for (const auto& item : r.items(cameras)) {
+    if (auto cam = readCamera(r, item, scene.root_dir)) {
+      if (!names.insert(cam->model.name).second)
+        r.error(r.optional(item, "name"), "duplicate camera name '" + cam->model.name + "'");
+      scene.cameras.push_back(*cam);
+    }
+  }
+  if (cameras.present() && cameras.node.IsSequence() && cameras.node.size() == 0)
+    r.error(cameras, "needs at least one camera");
+
+  const YamlNode frames = r.required(*root, "frames");
+  if (auto v = r.strings(frames)) {
+    if (v->empty()) r.error(frames, "needs at least one frame");
+    std::set<std::string> seen;
+    for (const auto& f : *v) {
+      if (!seen.insert(f).second) r.error(frames, "duplicate frame '" + f + "'");
+      if (f.find('/') != std::string::npos || f == "." || f == "..")
+        r.error(frames, "frame name '" + f + "' must be a plain file name");
+    }
+    scene.frames = *v;
+  }
+
+  if (auto objects = r.optional(*root, "objects"); objects.present()) {
+    std::set<long long> ids;
+    for (const auto& item : r.items(objects)) {
+      if (auto o = readObject(r, item)) {
+        if (!ids.insert(o->id).second)
+          r.error(r.optional(item, "id"), "duplicate object id " + std::to_string(o->id));
+        scene.objects.push_back(*o);
+      }
+    }
+  }
+  if (!errors.empty()) return errors;
+  return scene;
+}
+
+Result<SceneDescription> readSceneDescription(const std::string& path) {
+  std::string file = path;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) file = (fs::path(path) / "scene.yaml").string();
+  Diagnostics errors;
+  auto text = detail::readTextFile(file, &errors);
+  if (!text) return errors;
+  return parseSceneDescription(*text, file);
+}
+
+std::string writeSceneDescription(const SceneDescription& scene) {
+  using namespace detail;
+  YamlOut out;
+  out.field("format", kSceneFormat).field("version", std::to_string(kSceneVersion));
+  out.field("frame", yamlString(scene.frame));
+  out.open("cameras");
+  for (const auto& cam : scene.cameras) {
+    const auto& m = cam.model;
+    out.item().field("name", yamlString(m.name));
+    out.field("width", std::to_string(m.width)).field("height", std::to_string(m.height));
+    if (!cam.intrinsics_file.empty()) {
+      out.field("intrinsics", yamlString(cam.intrinsics_file));
+    } else {
+      out.field("K", yamlList({m.K(0, 0), m.K(0, 1), m.K(0, 2), m.K(1, 0), m.K(1, 1), m.K(1, 2),
+                               m.K(2, 0), m.K(2, 1), m.K(2, 2)}));
+      if (m.distortion_model == calib::DistortionModel::kPlumbBob)
+        out.field("distortion",
+                  "{model: plumb_bob, coeffs: " +
+                      yamlList(std::vector<double>(m.distortion.begin(), m.distortion.end())) + "}");
+    }
+    out.field("depth_scale", yamlNumber(cam.depth_scale_m));
+    out.field("T_base_camera", yamlMatrix(m.T_base_camera.matrix()));
+    out.close();
+  }
+  out.close();
+  out.field("frames", yamlList(scene.frames));
+  if (!scene.objects.empty()) {
+    out.open("objects");
+    for (const auto& o : scene.objects) {
+      out.element("{id: " + std::to_string(o.id) + ", name: " + yamlString(o.name) +
+                  ", role: " + toString(o.role) + ", margin: " + yamlNumber(o.margin_m) + "}");
+    }
+    out.close();
+  }
+  return out.str();
+}
+
+Diagnostics saveSceneDescription(const SceneDescription& scene, const std::string& path) {
+  return detail::writeTextFileAtomic(path, writeSceneDescription(scene));
+}
+
+}  // namespace tangent::perception
