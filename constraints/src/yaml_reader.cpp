@@ -37,8 +37,9 @@ std::string nodeKind(const YAML::Node& n) {
 // yaml-cpp recurses once per nesting level. Flow nesting is counted directly (ignoring quoted
 // text and comments); block nesting of depth d needs at least d columns of indentation or
 // indicators ("- ", "? ") before the content, so the column of a line's first content bounds it.
-const char* tooDeep(const std::string& text) {
+const char* tooDeep(const std::string& text, int* line) {
   int flow = 0;
+  *line = 0;
   char quote = 0;
   bool comment = false, leading = true;
   std::size_t column = 0;
@@ -48,6 +49,7 @@ const char* tooDeep(const std::string& text) {
       comment = false;
       leading = true;
       column = 0;
+      ++*line;
       continue;
     }
     if (leading) {
@@ -164,8 +166,12 @@ std::optional<YamlNode> YamlReader::parse(const std::string& text) {
     errorAt(YAML::Mark::null_mark(), "", "binary data (NUL byte), not a YAML file");
     return std::nullopt;
   }
-  if (const char* why = tooDeep(text)) {
-    errorAt(YAML::Mark::null_mark(), "", why);
+  int line = 0;
+  if (const char* why = tooDeep(text, &line)) {
+    YAML::Mark at;
+    at.line = line;
+    at.column = 0;
+    errorAt(at, "", why);
     return std::nullopt;
   }
   std::optional<YAML::Node> loaded;
@@ -210,7 +216,8 @@ bool YamlReader::header(const YamlNode& root, const char* format, int max_versio
     if (auto version = integer(v)) {
       if (*version < 1 || *version > max_version) {
         error(v, "unsupported version " + std::to_string(*version) + " (this build reads " +
-                     format + " version 1 to " + std::to_string(max_version) + ")");
+                     format + (max_version == 1 ? std::string(" version 1)")
+                                                : " versions 1 to " + std::to_string(max_version) + ")"));
         ok = false;
       }
     } else {

@@ -1,0 +1,4 @@
+format: tangent/constraints
+version: 1
+frame: base
+boxes: {name: b}

@@ -1,0 +1,3 @@
+format: tangent/constraints
+version: 1
+margin: 0.02

@@ -1,0 +1,6 @@
+format: tangent/constraints
+version: 1
+frame: base
+planes:
+  - name: table
+    normal: [0, 0, 1]

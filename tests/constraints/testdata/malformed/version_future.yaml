@@ -1,0 +1,3 @@
+format: tangent/constraints
+version: 2
+frame: base

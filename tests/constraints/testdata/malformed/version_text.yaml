@@ -1,0 +1,3 @@
+format: tangent/constraints
+version: one
+frame: base

@@ -1,0 +1,3 @@
+format: tangent/spheres
+version: 1
+frame: base

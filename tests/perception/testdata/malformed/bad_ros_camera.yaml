@@ -1,0 +1,7 @@
+image_width: 640
+image_height: 480
+camera_matrix:
+  rows: 3
+  cols: 3
+  data: [600, 0, 320, 0, 600, 240, 0, 0]
+distortion_model: plumb_bob
