@@ -41,6 +41,13 @@ if(TANGENT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(TANGENT_BUILD_FUZZERS)
+  # coverage instrumentation for our code; the fuzz targets add the libFuzzer driver
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(constraints)
 add_subdirectory(calib)
 add_subdirectory(perception)

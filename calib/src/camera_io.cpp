@@ -179,6 +179,13 @@ std::string num(double v) {
   return std::string(buf.data(), ec == std::errc() ? ptr : buf.data());
 }
 
+// names are user text: let yaml-cpp quote and escape them
+std::string quoted(const std::string& text) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << text;
+  return e.c_str();
+}
+
 std::string list(const double* v, std::size_t n) {
   std::string out = "[";
   for (std::size_t i = 0; i < n; ++i) out += (i ? ", " : "") + num(v[i]);
@@ -245,7 +252,7 @@ std::string writeIntrinsics(const CameraModel& cam, IntrinsicsFormat format) {
   switch (format) {
     case IntrinsicsFormat::kTangent: {
       out << "format: tangent/camera\nversion: 1\n";
-      if (!cam.name.empty()) out << "name: \"" << cam.name << "\"\n";
+      if (!cam.name.empty()) out << "name: " << quoted(cam.name) << "\n";
       out << "width: " << cam.width << "\nheight: " << cam.height << "\n";
       out << "K: " << list(K, 9) << "\n";
       out << "distortion: {model: " << toString(cam.distortion_model);
@@ -267,7 +274,7 @@ std::string writeIntrinsics(const CameraModel& cam, IntrinsicsFormat format) {
       const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
       const double P[12] = {K[0], K[1], K[2], 0, K[3], K[4], K[5], 0, 0, 0, 1, 0};
       out << "image_width: " << cam.width << "\nimage_height: " << cam.height
-          << "\ncamera_name: " << (cam.name.empty() ? "camera" : cam.name)
+          << "\ncamera_name: " << quoted(cam.name.empty() ? "camera" : cam.name)
           << "\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: " << list(K, 9)
           << "\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: "
           << list(d, 5) << "\nrectification_matrix:\n  rows: 3\n  cols: 3\n  data: " << list(R, 9)

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Build the test suite with AddressSanitizer + UndefinedBehaviorSanitizer and run it.
+#   bash tools/sanitize.sh [BUILD_DIR]     (default build-asan/)
+# Any sanitizer report fails the run (-fno-sanitize-recover, halt_on_error).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir=${1:-$here/build-asan}
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DTANGENT_SANITIZE=ON \
+  -DTANGENT_WERROR=ON -DTANGENT_BUILD_TESTS=ON
+cmake --build "$build_dir" -j "$jobs"
+export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# the install test builds an uninstrumented consumer; it runs in the normal suite
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -LE install
