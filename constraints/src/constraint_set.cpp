@@ -139,10 +139,7 @@ Result<ConstraintSet> parseConstraintSet(const std::string& text, const std::str
 }
 
 Result<ConstraintSet> readConstraintSet(const std::string& path) {
-  Diagnostics errors;
-  auto text = detail::readTextFile(path, &errors);
-  if (!text) return errors;
-  return parseConstraintSet(*text, path);
+  return detail::parseFile(path, parseConstraintSet);
 }
 
 std::string writeConstraintSet(const ConstraintSet& set) {

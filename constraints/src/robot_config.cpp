@@ -63,10 +63,7 @@ Result<RobotConfig> parseRobotConfig(const std::string& text, const std::string&
 }
 
 Result<RobotConfig> readRobotConfig(const std::string& path) {
-  Diagnostics errors;
-  auto text = detail::readTextFile(path, &errors);
-  if (!text) return errors;
-  return parseRobotConfig(*text, path);
+  return detail::parseFile(path, parseRobotConfig);
 }
 
 std::string writeRobotConfig(const RobotConfig& c) {

@@ -63,10 +63,7 @@ Result<SphereCover> parseSphereCover(const std::string& text, const std::string&
 }
 
 Result<SphereCover> readSphereCover(const std::string& path) {
-  Diagnostics errors;
-  auto text = detail::readTextFile(path, &errors);
-  if (!text) return errors;
-  return parseSphereCover(*text, path);
+  return detail::parseFile(path, parseSphereCover);
 }
 
 std::string writeSphereCover(const SphereCover& cover) {

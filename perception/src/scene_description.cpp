@@ -212,10 +212,7 @@ Result<SceneDescription> readSceneDescription(const std::string& path) {
   std::string file = path;
   std::error_code ec;
   if (fs::is_directory(path, ec)) file = (fs::path(path) / "scene.yaml").string();
-  Diagnostics errors;
-  auto text = detail::readTextFile(file, &errors);
-  if (!text) return errors;
-  return parseSceneDescription(*text, file);
+  return detail::parseFile(file, parseSceneDescription);
 }
 
 std::string writeSceneDescription(const SceneDescription& scene) {

@@ -1,20 +1,7 @@
-// Any input: no crash, no sanitizer report, no exception; a valid file survives write + read.
-#include <cstdint>
-#include <cstdlib>
-#include <string>
-
+// parseConstraintSet on any input (see fuzz_roundtrip.hpp for what must hold).
 #include "tangent/constraints.hpp"
+#include "fuzz_roundtrip.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  const auto r = tangent::constraints::parseConstraintSet(text, "/fuzz/input.yaml");
-  if (r.ok()) {
-    // what we accept, we must be able to write and read back
-    const std::string written = tangent::constraints::writeConstraintSet(r.value());
-    const auto again = tangent::constraints::parseConstraintSet(written, "/fuzz/input.yaml");
-    if (!again.ok() || tangent::constraints::writeConstraintSet(again.value()) != written) std::abort();
-  } else if (r.errors().empty()) {
-    std::abort();  // a failure must say why
-  }
-  return 0;
+  return fuzzRoundTrip(data, size, "/fuzz/input.yaml", tangent::constraints::parseConstraintSet, tangent::constraints::writeConstraintSet);
 }

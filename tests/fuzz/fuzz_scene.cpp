@@ -1,21 +1,7 @@
-// Any input: no crash, no sanitizer report, no exception; a valid file survives write + read.
-#include <cstdint>
-#include <cstdlib>
-#include <string>
-
+// parseSceneDescription on any input (see fuzz_roundtrip.hpp for what must hold).
 #include "tangent/perception/scene_description.hpp"
+#include "fuzz_roundtrip.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace tangent::perception;
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  // intrinsics files resolve under a folder that does not exist
-  const auto r = parseSceneDescription(text, "/nonexistent-fuzz/scene.yaml");
-  if (r.ok()) {
-    const std::string written = writeSceneDescription(r.value());
-    const auto again = parseSceneDescription(written, "/nonexistent-fuzz/scene.yaml");
-    if (!again.ok() || writeSceneDescription(again.value()) != written) std::abort();
-  } else if (r.errors().empty()) {
-    std::abort();
-  }
-  return 0;
+  return fuzzRoundTrip(data, size, "/nonexistent-fuzz/scene.yaml", tangent::perception::parseSceneDescription, tangent::perception::writeSceneDescription);
 }

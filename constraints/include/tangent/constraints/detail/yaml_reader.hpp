@@ -26,6 +26,15 @@ struct YamlNode {
 // Read a whole file; a missing, unreadable or oversized file becomes a Diagnostic.
 std::optional<std::string> readTextFile(const std::string& path, Diagnostics* errors);
 
+// readX(path) for every parseX(text, filename): read the file, or return why it could not be.
+template <class Parse>
+auto parseFile(const std::string& path, Parse parse) -> decltype(parse(std::string(), path)) {
+  Diagnostics errors;
+  auto text = readTextFile(path, &errors);
+  if (!text) return errors;
+  return parse(*text, path);
+}
+
 class YamlReader {
  public:
   YamlReader(std::string file, Diagnostics* errors) : file_(std::move(file)), errors_(errors) {}
