@@ -27,6 +27,7 @@ include(cmake/TangentLibrary.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)
 
 # Warnings live on an interface target that only our own targets link, so consumers of the
 # installed package do not inherit them.

@@ -8,4 +8,7 @@ tangent_add_library(constraints
     src/constraint_set.cpp
     src/sphere_cover.cpp
     src/robot_config.cpp
-  PUBLIC Eigen3::Eigen yaml-cpp)
+    src/robot_model.cpp
+    src/kinematics.cpp
+  PUBLIC Eigen3::Eigen yaml-cpp
+  PRIVATE urdfdom::urdfdom_model)

@@ -1,5 +1,6 @@
 if(TANGENT_BUILD_TESTS)
   find_package(GTest REQUIRED)
+  find_package(orocos_kdl REQUIRED)  # kinematics oracle, tests only
   include(GoogleTest)
 
   # one test executable per module; sources mirror the library sources
@@ -21,7 +22,9 @@ if(TANGENT_BUILD_TESTS)
       constraints/sphere_cover_test.cpp
       constraints/robot_config_test.cpp
       constraints/malformed_test.cpp
-    LIBS tangent::constraints)
+      constraints/robot_model_test.cpp
+      constraints/kinematics_test.cpp
+    LIBS tangent::constraints urdfdom::urdfdom_model orocos-kdl)
 
   find_package(OpenCV REQUIRED COMPONENTS core calib3d)
   tangent_add_test(calib_tests
