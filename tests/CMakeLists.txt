@@ -64,13 +64,33 @@ if(TANGENT_BUILD_TESTS)
   add_test(NAME cli.no_subcommand COMMAND ${TANGENT_BIN})
   set_tests_properties(cli.no_subcommand PROPERTIES WILL_FAIL TRUE)
 
+  set(FR3_SHARED ${PROJECT_SOURCE_DIR}/../shared/robots/fr3/resources/fr3)
+  add_test(NAME cli.robot_info COMMAND ${TANGENT_BIN} robot info ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml)
+  set_tests_properties(cli.robot_info PROPERTIES PASS_REGULAR_EXPRESSION "7 joints.*fr3_joint4 +revolute +-3.0421 +-0.1518")
+  add_test(NAME cli.robot_info_urdf COMMAND ${TANGENT_BIN} robot info ${FR3_SHARED}/fr3.urdf
+    --package franka_description=${FR3_SHARED} --tip-link fr3_hand_tcp)
+  set_tests_properties(cli.robot_info_urdf PROPERTIES PASS_REGULAR_EXPRESSION "fr3_link1 +fr3_link0 +fr3_joint1 +1 coll")
+  add_test(NAME cli.robot_fk_json COMMAND ${TANGENT_BIN} robot fk ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml
+    --q "0,0,0,-1.5707963,0,1.5707963,0.785398" --json --spheres ${PROJECT_SOURCE_DIR}/data/samples/spheres_example.yaml)
+  # elbow at -90 deg, wrist at +90: TCP at x = a3 + d5 + a6 = 0.5545, z = d1 + d3 - a4 - flange - tcp = 0.5211
+  set_tests_properties(cli.robot_fk_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "fr3_hand_tcp\", \"position\": .0[.]55449999[0-9]*, [-0-9.e]+, 0[.]5211000.*\"spheres\": ")
+  foreach(bad "0,0,0" "0,0,0,0,0,1.5,0" "0,0,x,-1,0,1.5,0" "0,0,nan,-1,0,1.5,0")
+    string(MAKE_C_IDENTIFIER "${bad}" id)
+    add_test(NAME cli.robot_fk_bad_q_${id} COMMAND sh -c
+      "'${TANGENT_BIN}' robot fk '${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml' --q '${bad}' 2>&1; test $? -eq 1")
+    set_tests_properties(cli.robot_fk_bad_q_${id} PROPERTIES PASS_REGULAR_EXPRESSION "^tangent: error: --q")
+  endforeach()
+  add_test(NAME cli.robot_missing COMMAND sh -c "'${TANGENT_BIN}' robot info /no/robot.yaml 2>&1; test $? -eq 1")
+  set_tests_properties(cli.robot_missing PROPERTIES PASS_REGULAR_EXPRESSION "^tangent: error: /no/robot.yaml:0:0: cannot open file")
+
   # the installed package builds a consumer with find_package(tangent)
   add_test(NAME install.consumer COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
-  set_tests_properties(install.consumer PROPERTIES TIMEOUT 900 LABELS slow)
+  set_tests_properties(install.consumer PROPERTIES TIMEOUT 900 LABELS install)
 endif()
 
 if(TANGENT_BUILD_FUZZERS)

@@ -3,11 +3,20 @@
 
 #include <iostream>
 
+#include "robot_cmd.hpp"
 #include "validate.hpp"
 
 #ifndef TANGENT_VERSION
 #define TANGENT_VERSION "unknown"
 #endif
+
+namespace {
+// bad input on a subcommand: one line on stderr, exit 1
+[[noreturn]] void fail(const std::string& why) {
+  std::cerr << "tangent: error: " << why << '\n';
+  throw CLI::RuntimeError(1);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Tangent: a safety layer for robot foundation models (perception -> constraints -> ATACOM)",
@@ -37,6 +46,49 @@ int main(int argc, char** argv) {
     }
     if (all_ok) std::cout << "ok\n";
     throw CLI::RuntimeError(all_ok ? 0 : 1);
+  });
+
+  // robot info | fk
+  auto* robot = app.add_subcommand("robot", "Inspect a robot model (a robot config YAML or a URDF)");
+  robot->require_subcommand(1);
+  std::string robot_path, spheres_path, q_text, base_link, tip_link;
+  std::vector<std::string> package_specs;
+  bool json = false;
+  auto common = [&](CLI::App* sub) {
+    sub->add_option("ROBOT", robot_path, "robot config (tangent/robot YAML) or URDF")->required();
+    sub->add_option("--package", package_specs, "package:// root as NAME=PATH (repeatable)");
+    sub->add_option("--spheres", spheres_path, "sphere cover to use instead of the config's");
+    sub->add_option("--base-link", base_link, "first link of the chain (default: config, or the URDF root)");
+    sub->add_option("--tip-link", tip_link, "last link of the chain (default: config, or the only leaf)");
+  };
+  auto load = [&]() {
+    std::map<std::string, std::string> packages;
+    for (const auto& spec : package_specs) {
+      std::string why;
+      if (!tangent::tools::parsePackage(spec, &packages, &why)) fail(why);
+    }
+    auto loaded = tangent::tools::loadRobot(robot_path, packages, spheres_path, base_link, tip_link);
+    if (!loaded) {
+      for (const auto& d : loaded.errors()) std::cerr << "tangent: error: " << d.str() << '\n';
+      throw CLI::RuntimeError(1);
+    }
+    return std::move(loaded).value();
+  };
+  auto* info = robot->add_subcommand("info", "Joints, limits, links, geometry and sphere counts");
+  common(info);
+  info->callback([&] { tangent::tools::printInfo(load(), std::cout); });
+  auto* fk = robot->add_subcommand("fk", "Link poses and sphere centres in the base frame at a configuration");
+  common(fk);
+  fk->add_option("--q", q_text, "joint positions \"q1,...,qn\" (rad or m)")->required();
+  fk->add_flag("--json", json, "machine-readable output");
+  fk->callback([&] {
+    const auto r = load();
+    std::string why;
+    const auto q = tangent::tools::parseJointList(q_text, &why);
+    if (!q) fail(why);
+    why = r.model.checkConfiguration(*q);
+    if (!why.empty()) fail("--q: " + why);
+    tangent::tools::printFk(r, *q, json, std::cout);
   });
 
   try {

@@ -1,0 +1,176 @@
+#include "robot_cmd.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "tangent/constraints/kinematics.hpp"
+#include "tangent/constraints/robot_config.hpp"
+
+namespace tangent::tools {
+
+using namespace tangent::constraints;
+
+Result<LoadedRobot> loadRobot(const std::string& robot, const std::map<std::string, std::string>& packages,
+                              const std::string& spheres_path, const std::string& base_link,
+                              const std::string& tip_link) {
+  const bool is_urdf = robot.size() > 5 && (robot.substr(robot.size() - 5) == ".urdf" ||
+                                            robot.substr(robot.size() - 4) == ".xml");
+  std::optional<Result<RobotModel>> model;
+  std::string spheres = spheres_path;
+  if (is_urdf) {
+    model.emplace(RobotModel::loadUrdf(robot, base_link, tip_link, packages));
+  } else {
+    auto config = readRobotConfig(robot);
+    if (!config) return config.errors();
+    if (!base_link.empty()) config.value().base_link = base_link;
+    if (!tip_link.empty()) config.value().tip_link = tip_link;
+    model.emplace(RobotModel::load(*config, packages));
+    if (spheres.empty() && !config->spheres.empty()) spheres = config->resolve(config->spheres);
+  }
+  if (!model->ok()) return model->errors();
+  LoadedRobot out{std::move(*model).value(), std::nullopt};
+  if (!spheres.empty()) {
+    auto cover = readSphereCover(spheres);
+    if (!cover) return cover.errors();
+    for (const auto& l : cover->links)
+      if (out.model.linkIndex(l.link) < 0)
+        return Diagnostics{{spheres, 0, 0, "links", "link '" + l.link + "' is not in the robot model"}};
+    out.spheres = std::move(cover).value();
+  }
+  return out;
+}
+
+bool parsePackage(const std::string& spec, std::map<std::string, std::string>* out, std::string* why) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
+    *why = "--package expects NAME=PATH, got '" + spec + "'";
+    return false;
+  }
+  (*out)[spec.substr(0, eq)] = spec.substr(eq + 1);
+  return true;
+}
+
+std::optional<Eigen::VectorXd> parseJointList(const std::string& text, std::string* why) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string::npos) end = text.size();
+    std::string item = text.substr(start, end - start);
+    while (!item.empty() && item.front() == ' ') item.erase(0, 1);
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    double v = 0;
+    auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (item.empty() || ec != std::errc() || ptr != item.data() + item.size() || !std::isfinite(v)) {
+      *why = "--q entry " + std::to_string(values.size() + 1) + " ('" + item + "') is not a finite number";
+      return std::nullopt;
+    }
+    values.push_back(v);
+    start = end + 1;
+  }
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+namespace {
+std::string fmt(double v, const char* f = "%.6g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+}  // namespace
+
+void printInfo(const LoadedRobot& r, std::ostream& out) {
+  const RobotModel& m = r.model;
+  out << "robot " << m.name() << " (" << m.urdfPath() << ")\n";
+  out << "chain " << m.links().front().name << " -> " << m.links()[static_cast<std::size_t>(m.tipLink())].name
+      << ", " << m.dof() << " joints\n\n";
+  out << "  #  joint                      type        lower [rad|m]  upper [rad|m]  velocity  acceleration\n";
+  for (int i = 0; i < m.dof(); ++i) {
+    const auto& l = m.limits()[static_cast<std::size_t>(i)];
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-2d %-26s %-11s %13.4f  %13.4f  %8.4f  %s\n", i, l.name.c_str(),
+                  toString(l.type), l.lower, l.upper, l.velocity,
+                  l.acceleration > 0 ? fmt(l.acceleration, "%.4f").c_str() : "-");
+    out << line;
+  }
+  out << "\n  link                       parent                     joint                      geometry   spheres\n";
+  for (const auto& l : m.links()) {
+    std::string geo = "-";
+    if (!l.geometry.empty()) geo = std::to_string(l.geometry.size()) + (l.geometry[0].collision ? " coll" : " vis");
+    std::string spheres = "-";
+    if (r.spheres) {
+      const auto* s = r.spheres->find(l.name);
+      spheres = s ? std::to_string(s->spheres.size()) : "0";
+    }
+    char line[240];
+    std::snprintf(line, sizeof line, "  %-26s %-26s %-26s %-10s %s\n", l.name.c_str(),
+                  l.parent >= 0 ? m.links()[static_cast<std::size_t>(l.parent)].name.c_str() : "-",
+                  l.joint.empty() ? "-" : l.joint.c_str(), geo.c_str(), spheres.c_str());
+    out << line;
+  }
+  if (r.spheres) out << "\nspheres: " << r.spheres->sphereCount() << " in total\n";
+  for (const auto& w : m.warnings()) out << "warning: " << w << '\n';
+}
+
+void printFk(const LoadedRobot& r, const Eigen::VectorXd& q, bool json, std::ostream& out) {
+  const RobotModel& m = r.model;
+  Kinematics kin(m);
+  kin.update(q);
+  auto vec = [](const Eigen::Vector3d& v) {
+    return "[" + fmt(v.x(), "%.9g") + ", " + fmt(v.y(), "%.9g") + ", " + fmt(v.z(), "%.9g") + "]";
+  };
+  if (json) {
+    out << "{\"robot\": \"" << m.name() << "\", \"frame\": \"" << m.links().front().name << "\", \"q\": [";
+    for (int i = 0; i < q.size(); ++i) out << (i ? ", " : "") << fmt(q[i], "%.17g");
+    out << "],\n \"links\": [";
+    for (std::size_t i = 0; i < m.links().size(); ++i) {
+      const auto& T = kin.T_base_link(static_cast<int>(i));
+      const Eigen::Quaterniond qr(T.linear());
+      out << (i ? ",\n  " : "\n  ") << "{\"link\": \"" << m.links()[i].name << "\", \"position\": "
+          << vec(T.translation()) << ", \"quaternion_wxyz\": [" << fmt(qr.w(), "%.9g") << ", "
+          << fmt(qr.x(), "%.9g") << ", " << fmt(qr.y(), "%.9g") << ", " << fmt(qr.z(), "%.9g") << "]}";
+    }
+    out << "]";
+    if (r.spheres) {
+      out << ",\n \"spheres\": [";
+      bool first = true;
+      for (const auto& l : r.spheres->links) {
+        const int li = m.linkIndex(l.link);
+        for (const auto& s : l.spheres) {
+          out << (first ? "\n  " : ",\n  ") << "{\"link\": \"" << l.link << "\", \"center\": "
+              << vec(kin.pointInBase(li, s.center_link_m)) << ", \"radius\": " << fmt(s.radius_m, "%.9g") << "}";
+          first = false;
+        }
+      }
+      out << "]";
+    }
+    out << "}\n";
+    return;
+  }
+  out << "link poses in " << m.links().front().name << " (position m, rotation as roll-pitch-yaw rad)\n";
+  for (std::size_t i = 0; i < m.links().size(); ++i) {
+    const auto& T = kin.T_base_link(static_cast<int>(i));
+    const Eigen::Vector3d rpy = T.linear().eulerAngles(2, 1, 0).reverse();
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-26s  % .6f % .6f % .6f   % .4f % .4f % .4f\n", m.links()[i].name.c_str(),
+                  T.translation().x(), T.translation().y(), T.translation().z(), rpy.x(), rpy.y(), rpy.z());
+    out << line;
+  }
+  if (r.spheres) {
+    out << "sphere centres in " << m.links().front().name << " (m)\n";
+    for (const auto& l : r.spheres->links) {
+      const int li = m.linkIndex(l.link);
+      for (const auto& s : l.spheres) {
+        const Eigen::Vector3d c = kin.pointInBase(li, s.center_link_m);
+        char line[200];
+        std::snprintf(line, sizeof line, "  %-26s  % .6f % .6f % .6f   r %.4f\n", l.link.c_str(), c.x(), c.y(), c.z(),
+                      s.radius_m);
+        out << line;
+      }
+    }
+  }
+}
+
+}  // namespace tangent::tools
