@@ -26,6 +26,11 @@ if(TANGENT_BUILD_TESTS)
       constraints/kinematics_test.cpp
     LIBS tangent::constraints urdfdom::urdfdom_model orocos-kdl)
 
+  # its own binary: it replaces the global operator new
+  tangent_add_test(constraints_alloc_tests
+    SOURCES constraints/kinematics_alloc_test.cpp
+    LIBS tangent::constraints)
+
   find_package(OpenCV REQUIRED COMPONENTS core calib3d)
   tangent_add_test(calib_tests
     SOURCES calib/camera_model_test.cpp calib/camera_io_test.cpp
