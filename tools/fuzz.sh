@@ -30,6 +30,7 @@ seeds=("$here/data/samples" "$here/data/samples/scene" "$here/data/robots/fr3"
        "$here/tests/constraints/testdata/malformed" "$here/tests/perception/testdata/malformed")
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+export LSAN_OPTIONS=suppressions=$here/tools/lsan.supp
 for t in "${targets[@]}"; do
   corpus="$build_dir/corpus/$t"
   mkdir -p "$corpus" "$build_dir/artifacts"

@@ -11,5 +11,6 @@ cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DTANGENT_SANITIZE=ON 
 cmake --build "$build_dir" -j "$jobs"
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+export LSAN_OPTIONS=suppressions=$here/tools/lsan.supp
 # the install test builds an uninstrumented consumer; it runs in the normal suite
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -LE install

@@ -32,6 +32,10 @@ class CaptureLog : public console_bridge::OutputHandler {
 struct XmlIndex {
   std::map<std::string, int> link_line, joint_line;
   std::map<std::string, double> acceleration;
+  std::map<std::string, std::string> parent_joint;  // child link -> joint
+  std::map<std::string, std::string> parent_link;   // child link -> parent link
+  std::string loop;  // "link 'x' has two parent joints 'a' and 'b'" when the tree is broken
+  int loop_line = 0;
 };
 
 void indexXml(const TiXmlElement* robot, XmlIndex* index) {
@@ -41,10 +45,35 @@ void indexXml(const TiXmlElement* robot, XmlIndex* index) {
     if (std::string(e->Value()) == "link") index->link_line[name] = e->Row();
     if (std::string(e->Value()) == "joint") {
       index->joint_line[name] = e->Row();
+      // a link with two parents closes a loop; urdfdom would refuse it (and leak the model)
+      if (const TiXmlElement* child = e->FirstChildElement("child"); child && child->Attribute("link")) {
+        const std::string link = child->Attribute("link");
+        if (const TiXmlElement* parent = e->FirstChildElement("parent"); parent && parent->Attribute("link"))
+          index->parent_link.emplace(link, parent->Attribute("link"));
+        const auto [it, inserted] = index->parent_joint.emplace(link, name);
+        if (!inserted && index->loop.empty()) {
+          index->loop = "link '" + link + "' has two parent joints '" + it->second + "' and '" + name +
+                        "' (a kinematic loop)";
+          index->loop_line = e->Row();
+        }
+      }
       if (const TiXmlElement* limit = e->FirstChildElement("limit")) {
         double a = 0;
         if (limit->QueryDoubleAttribute("drake:acceleration", &a) == TIXML_SUCCESS)
           index->acceleration[name] = a;
+      }
+    }
+  }
+  // following parents from any link must end at a root, not come back around
+  for (const auto& start : index->parent_link) {
+    if (!index->loop.empty()) break;
+    std::string link = start.first;
+    for (std::size_t steps = 0; index->parent_link.count(link); ++steps) {
+      link = index->parent_link.at(link);
+      if (steps > index->parent_link.size()) {
+        index->loop = "joints close a kinematic loop through link '" + start.first + "'";
+        index->loop_line = index->joint_line[index->parent_joint[start.first]];
+        break;
       }
     }
   }
@@ -109,6 +138,7 @@ Result<RobotModel> RobotModel::loadUrdf(const std::string& urdf_path, std::strin
     return fail(robot ? robot->Row() : 1, "", "not a URDF: the root element must be <robot>");
   XmlIndex xml;
   indexXml(robot, &xml);
+  if (!xml.loop.empty()) return fail(xml.loop_line, "", xml.loop);
 
   urdf::ModelInterfaceSharedPtr urdf;
   std::string why;

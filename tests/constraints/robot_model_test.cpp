@@ -103,7 +103,7 @@ TEST(RobotModel, BadInputIsOneLineNamingFileAndElement) {
       {"tip_above.urdf", kTwoLinks, "b", "a", "tip_link", "is not below base_link 'b'", 2},
       {"nan.urdf", nan_origin, "", "", "", "invalid URDF", 0},
       {"novel.urdf", no_velocity, "", "", "", "invalid URDF: joint limit: no velocity", 0},
-      {"loop.urdf", loop, "", "", "", "invalid URDF", 0},
+      {"loop.urdf", loop, "", "", "", "kinematic loop through link 'a'", 10},
   };
   for (const Case& c : cases) {
     const std::string path = write(c.name, c.text);
