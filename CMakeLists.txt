@@ -28,6 +28,8 @@ include(cmake/TangentLibrary.cmake)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+find_package(Threads REQUIRED)
 
 # Warnings live on an interface target that only our own targets link, so consumers of the
 # installed package do not inherit them.

@@ -10,5 +10,7 @@ tangent_add_library(constraints
     src/robot_config.cpp
     src/robot_model.cpp
     src/kinematics.cpp
+    src/mesh.cpp
+    src/sphere_fitter.cpp
   PUBLIC Eigen3::Eigen yaml-cpp
-  PRIVATE urdfdom::urdfdom_model)
+  PRIVATE urdfdom::urdfdom_model assimp::assimp Threads::Threads)

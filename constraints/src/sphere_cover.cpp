@@ -39,6 +39,30 @@ Result<SphereCover> parseSphereCover(const std::string& text, const std::string&
     if (auto n = r.optional(src, "tolerance"); n.present()) {
       if (auto v = r.nonNegative(n)) cover.tolerance_m = *v;
     }
+    // the fit report, as the sphere tool writes it
+    if (auto n = r.optional(src, "links"); n.present()) {
+      for (const auto& item : r.items(n)) {
+        if (!r.expectMap(item)) continue;
+        LinkCoverStats st;
+        if (auto v = r.string(r.required(item, "link"))) st.link = *v;
+        auto count = [&](const char* key, int* out) {
+          if (auto x = r.optional(item, key); x.present())
+            if (auto v = r.integer(x)) *out = static_cast<int>(*v);
+        };
+        auto real = [&](const char* key, double* out) {
+          if (auto x = r.optional(item, key); x.present())
+            if (auto v = r.number(x)) *out = *v;
+        };
+        count("spheres", &st.spheres);
+        count("triangles", &st.triangles);
+        count("open_edges", &st.open_edges);
+        real("coverage", &st.coverage);
+        real("max_gap", &st.max_gap_m);
+        real("union_volume", &st.union_volume_m3);
+        real("mesh_volume", &st.mesh_volume_m3);
+        cover.stats.push_back(st);
+      }
+    }
   }
   std::set<std::string> seen;
   const YamlNode links = r.required(*root, "links");
@@ -75,6 +99,24 @@ std::string writeSphereCover(const SphereCover& cover) {
   if (!cover.source_urdf.empty()) out.field("urdf", yamlString(cover.source_urdf));
   if (!cover.source_meshes.empty()) out.field("meshes", yamlString(cover.source_meshes));
   out.field("tolerance", yamlNumber(cover.tolerance_m));
+  if (!cover.stats.empty()) {
+    double uv = 0, mv = 0;
+    int n = 0;
+    out.open("links");
+    for (const auto& st : cover.stats) {
+      out.element("{link: " + yamlString(st.link) + ", spheres: " + std::to_string(st.spheres) +
+                  ", triangles: " + std::to_string(st.triangles) + ", open_edges: " + std::to_string(st.open_edges) +
+                  ", coverage: " + yamlNumber(st.coverage) + ", max_gap: " + yamlNumber(st.max_gap_m) +
+                  ", union_volume: " + yamlNumber(st.union_volume_m3) + ", mesh_volume: " + yamlNumber(st.mesh_volume_m3) +
+                  ", excess_ratio: " + yamlNumber(st.excess_ratio()) + "}");
+      uv += st.union_volume_m3;
+      mv += st.mesh_volume_m3;
+      n += st.spheres;
+    }
+    out.close();
+    out.field("total", "{spheres: " + std::to_string(n) + ", union_volume: " + yamlNumber(uv) +
+                           ", mesh_volume: " + yamlNumber(mv) + ", excess_ratio: " + yamlNumber(mv > 0 ? uv / mv : 0) + "}");
+  }
   out.close();
   if (cover.links.empty()) {
     out.field("links", "[]");

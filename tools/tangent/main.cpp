@@ -1,9 +1,13 @@
 // tangent: one binary, git-style subcommands.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "robot_cmd.hpp"
+#include "spheres_cmd.hpp"
 #include "validate.hpp"
 
 #ifndef TANGENT_VERSION
@@ -89,6 +93,61 @@ int main(int argc, char** argv) {
     why = r.model.checkConfiguration(*q);
     if (!why.empty()) fail("--q: " + why);
     tangent::tools::printFk(r, *q, json, std::cout);
+  });
+
+  // spheres
+  auto* spheres = app.add_subcommand("spheres", "Sphere cover of the robot's link meshes (collision, else visual)");
+  std::string spheres_robot, spheres_out, view_path;
+  std::vector<std::string> spheres_links, spheres_packages;
+  tangent::constraints::SphereFitOptions fit_options;
+  spheres->add_option("ROBOT", spheres_robot, "robot config (tangent/robot YAML) or URDF")->required();
+  spheres->add_option("-o,--output", spheres_out, "sphere cover YAML to write")->required();
+  spheres->add_option("--links", spheres_links, "links to cover (default: every link with geometry)")->delimiter(',');
+  spheres->add_option("--max-spheres-per-link", fit_options.max_spheres_per_link, "upper bound per link")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  spheres->add_option("--max-spheres", fit_options.max_spheres_total, "upper bound for the whole robot")
+      ->check(CLI::Range(1, 4096))->capture_default_str();
+  spheres->add_option("--tolerance", fit_options.tolerance_m, "coverage tolerance of the check (m)")
+      ->check(CLI::Range(0.0, 0.1))->capture_default_str();
+  spheres->add_option("--max-edge", fit_options.max_edge_m, "mesh subdivision edge (m)")
+      ->check(CLI::Range(1e-4, 0.1))->capture_default_str();
+  spheres->add_option("--package", spheres_packages, "package:// root as NAME=PATH (repeatable)");
+  spheres->add_option("--tip-link", tip_link, "last link of the chain, for a URDF that branches");
+  spheres->add_option("--view", view_path, "also write a PLY picture of meshes and spheres (mid-range pose)");
+  spheres->callback([&] {
+    std::map<std::string, std::string> packages;
+    for (const auto& spec : spheres_packages) {
+      std::string why;
+      if (!tangent::tools::parsePackage(spec, &packages, &why)) fail(why);
+    }
+    auto loaded = tangent::tools::loadRobot(spheres_robot, packages, "", "", tip_link);
+    if (!loaded) fail(loaded.errors().front().str());
+    const auto& model = loaded->model;
+    fit_options.links = spheres_links;
+    const bool tty = isatty(2);
+    fit_options.progress = [tty](int done, int total, const std::string& link) {
+      // a live line on a terminal, one line per link in logs
+      std::cerr << (tty ? "\r" : "") << "[" << done + 1 << "/" << total << "] fitted " << link
+                << (tty ? "          " : "\n") << std::flush;
+    };
+    auto fit = tangent::constraints::fitRobot(model, fit_options);
+    if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
+    if (!fit) fail(fit.errors().front().str());
+    for (const auto& w : fit->warnings) std::cerr << "warning: " << w << '\n';
+    tangent::tools::printCoverTable(fit->stats, fit_options.tolerance_m, std::cout);
+    if (auto errors = tangent::constraints::saveSphereCover(fit->cover, spheres_out); !errors.empty())
+      fail(errors.front().str());
+    std::cout << "wrote " << spheres_out << '\n';
+    if (!view_path.empty()) {
+      Eigen::VectorXd q(model.dof());
+      for (int i = 0; i < model.dof(); ++i) {
+        const auto& l = model.limits()[static_cast<std::size_t>(i)];
+        q[i] = std::isfinite(l.lower + l.upper) ? (l.lower + l.upper) / 2 : 0.0;
+      }
+      if (auto errors = tangent::tools::writeCoverPly(view_path, model, fit->cover, q); !errors.empty())
+        fail(errors.front().str());
+      std::cout << "wrote " << view_path << '\n';
+    }
   });
 
   try {

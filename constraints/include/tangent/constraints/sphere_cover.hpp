@@ -21,12 +21,26 @@ struct LinkSpheres {
   std::vector<Sphere> spheres;
 };
 
+// How well a link is covered (written under `source:` by the sphere tool).
+struct LinkCoverStats {
+  std::string link;
+  int spheres = 0;
+  int triangles = 0;
+  int open_edges = 0;
+  double coverage = 0;   // fraction of check samples inside the union (up to the tolerance)
+  double max_gap_m = 0;  // largest distance of a check sample outside the union (<= 0: inside)
+  double union_volume_m3 = 0;
+  double mesh_volume_m3 = 0;
+  double excess_ratio() const { return mesh_volume_m3 > 0 ? union_volume_m3 / mesh_volume_m3 : 0; }
+};
+
 struct SphereCover {
   std::string robot;
   std::string source_urdf;
   std::string source_meshes;  // "collision" or "visual"
   double tolerance_m = 0.0;
   std::vector<LinkSpheres> links;
+  std::vector<LinkCoverStats> stats;  // optional, per link
 
   std::size_t sphereCount() const;
   const LinkSpheres* find(const std::string& link) const;  // nullptr when absent
