@@ -24,6 +24,8 @@ if(TANGENT_BUILD_TESTS)
       constraints/malformed_test.cpp
       constraints/robot_model_test.cpp
       constraints/kinematics_test.cpp
+      constraints/mesh_test.cpp
+      constraints/sphere_fitter_test.cpp
     LIBS tangent::constraints urdfdom::urdfdom_model orocos-kdl)
 
   # its own binary: it replaces the global operator new
@@ -88,6 +90,21 @@ if(TANGENT_BUILD_TESTS)
   endforeach()
   add_test(NAME cli.robot_missing COMMAND sh -c "'${TANGENT_BIN}' robot info /no/robot.yaml 2>&1; test $? -eq 1")
   set_tests_properties(cli.robot_missing PROPERTIES PASS_REGULAR_EXPRESSION "^tangent: error: /no/robot.yaml:0:0: cannot open file")
+
+  add_test(NAME cli.spheres COMMAND ${TANGENT_BIN} spheres ${FR3_SHARED}/fr3.urdf
+    --package franka_description=${FR3_SHARED} --tip-link fr3_hand_tcp --links fr3_link1,fr3_link2
+    --max-spheres 6 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_spheres.yaml --view ${CMAKE_CURRENT_BINARY_DIR}/cli_spheres.ply)
+  set_tests_properties(cli.spheres PROPERTIES PASS_REGULAR_EXPRESSION
+    "fr3_link1 +[1-5] +[0-9]+ +100.0000%.*robot +[2-6] .*wrote .*cli_spheres.ply")
+  add_test(NAME cli.spheres_output_validates COMMAND ${TANGENT_BIN} validate ${CMAKE_CURRENT_BINARY_DIR}/cli_spheres.yaml)
+  set_tests_properties(cli.spheres_output_validates PROPERTIES DEPENDS cli.spheres PASS_REGULAR_EXPRESSION "^ok")
+  add_test(NAME cli.spheres_missing_meshes COMMAND sh -c
+    "'${TANGENT_BIN}' spheres '${FR3_SHARED}/fr3.urdf' --tip-link fr3_hand_tcp --links fr3_link1 -o '${CMAKE_CURRENT_BINARY_DIR}/never.yaml' 2>&1; test $? -eq 1 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/never.yaml'")
+  set_tests_properties(cli.spheres_missing_meshes PROPERTIES PASS_REGULAR_EXPRESSION
+    "tangent: error: package://franka_description/meshes/robot_arms/fr3/collision/link1.stl:0:0: link fr3_link1: mesh file not found")
+  add_test(NAME cli.spheres_bad_view COMMAND sh -c
+    "'${TANGENT_BIN}' spheres '${FR3_SHARED}/fr3.urdf' --package franka_description=${FR3_SHARED} --tip-link fr3_hand_tcp --links fr3_link1 -o '${CMAKE_CURRENT_BINARY_DIR}/v.yaml' --view x.obj 2>&1; test $? -eq 1")
+  set_tests_properties(cli.spheres_bad_view PROPERTIES PASS_REGULAR_EXPRESSION "tangent: error: .*--view")
 
   # the installed package builds a consumer with find_package(tangent)
   add_test(NAME install.consumer COMMAND ${CMAKE_COMMAND}

@@ -6,7 +6,8 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${1:-$here/build-asan}
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DTANGENT_SANITIZE=ON \
+# optimised: the sphere-cover tests are numerical and would take minutes at -O0
+cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTANGENT_SANITIZE=ON \
   -DTANGENT_WERROR=ON -DTANGENT_BUILD_TESTS=ON
 cmake --build "$build_dir" -j "$jobs"
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0

@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
   spheres->add_option("--tip-link", tip_link, "last link of the chain, for a URDF that branches");
   spheres->add_option("--view", view_path, "also write a PLY picture of meshes and spheres (mid-range pose)");
   spheres->callback([&] {
+    // refuse a bad picture name before minutes of work, not after
+    if (!view_path.empty() && (view_path.size() < 5 || view_path.substr(view_path.size() - 4) != ".ply"))
+      fail("--view " + view_path + ": only .ply pictures are written");
     std::map<std::string, std::string> packages;
     for (const auto& spec : spheres_packages) {
       std::string why;

@@ -1,0 +1,183 @@
+#include "tangent/constraints/sphere_fitter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace tangent::constraints {
+namespace {
+
+std::string shared(const std::string& rel) { return std::string(TANGENT_SOURCE_DIR) + "/../shared/" + rel; }
+
+// brute force: the smallest ball through 2, 3 or 4 of the points that contains them all
+double bruteForceMebRadius(const std::vector<Eigen::Vector3d>& p) {
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t n = p.size();
+  auto consider = [&](const Eigen::Vector3d& c) {
+    double r = 0;
+    for (const auto& x : p) r = std::max(r, (x - c).norm());
+    best = std::min(best, r);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      consider((p[i] + p[j]) / 2);
+      for (std::size_t k = j + 1; k < n; ++k) {
+        // circumcentre of the triangle in its plane
+        const Eigen::Vector3d a = p[j] - p[i], b = p[k] - p[i], axb = a.cross(b);
+        if (axb.squaredNorm() < 1e-20) continue;
+        consider(p[i] + (b.squaredNorm() * axb.cross(a) + a.squaredNorm() * b.cross(axb)) / (2 * axb.squaredNorm()));
+        for (std::size_t l = k + 1; l < n; ++l) {
+          Eigen::Matrix3d A;
+          A.row(0) = p[j] - p[i];
+          A.row(1) = p[k] - p[i];
+          A.row(2) = p[l] - p[i];
+          if (std::abs(A.determinant()) < 1e-15) continue;
+          const Eigen::Vector3d rhs(A.row(0).squaredNorm() / 2, A.row(1).squaredNorm() / 2, A.row(2).squaredNorm() / 2);
+          consider(p[i] + A.inverse() * rhs);
+        }
+      }
+    }
+  return best;
+}
+
+TEST(MinimumEnclosingBall, MatchesBruteForceOnRandomAndDegenerateSets) {
+  std::mt19937 rng(8);
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 2 + trial % 10;
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d v(g(rng), g(rng), g(rng));
+      if (trial % 5 == 1) v.z() = 0;           // coplanar
+      if (trial % 5 == 2) v = v.x() * Eigen::Vector3d(1, 2, 3);  // collinear
+      if (trial % 5 == 3 && i > 0) v = pts[0];  // duplicates
+      pts.push_back(v);
+    }
+    const Sphere s = minimumEnclosingBall(pts);
+    for (const auto& p : pts) EXPECT_LE((p - s.center_link_m).norm(), s.radius_m);  // never misses a point
+    EXPECT_NEAR(s.radius_m, trial % 5 == 3 ? 0.0 : bruteForceMebRadius(pts), 1e-9) << "trial " << trial;
+  }
+}
+
+TEST(SphereFitter, CoverOfAPrimitiveContainsEverySurfacePoint) {
+  LinkGeometry cyl;
+  cyl.kind = LinkGeometry::Kind::kCylinder;
+  cyl.size_m = Eigen::Vector3d(0.05, 0.4, 0);
+  const TriangleMesh mesh = primitiveMesh(cyl);
+  const auto series = fitMeshSeries(mesh, 8, 0.01);
+  ASSERT_EQ(series.size(), 8u);
+  for (int k : {1, 2, 4, 8}) {
+    const auto& spheres = series[static_cast<std::size_t>(k - 1)];
+    ASSERT_FALSE(spheres.empty());
+    EXPECT_LE(static_cast<int>(spheres.size()), k);
+    LinkFitStats stats;
+    checkCover(mesh, spheres, 0.0, &stats, 50000);
+    EXPECT_EQ(stats.coverage, 1.0) << k;
+    EXPECT_LE(stats.max_gap_m, 0.0) << k;
+  }
+  // more spheres hug a long cylinder tighter
+  const double v1 = unionVolume(series[0], 0.002), v8 = unionVolume(series[7], 0.002);
+  EXPECT_LT(v8, 0.5 * v1);
+  EXPECT_LT(v8, 2.0 * mesh.volume());
+}
+
+TEST(SphereFitter, UnionVolumeOfOneSphereIsNearTheFormula) {
+  const double v = unionVolume({{Eigen::Vector3d(0.1, 0.2, 0.3), 0.05}}, 0.001);
+  EXPECT_NEAR(v, 4.0 / 3 * M_PI * 1.25e-4, 0.01 * 4.0 / 3 * M_PI * 1.25e-4);
+  // two identical spheres are one in the union
+  EXPECT_NEAR(unionVolume({{Eigen::Vector3d::Zero(), 0.05}, {Eigen::Vector3d::Zero(), 0.05}}, 0.001),
+              unionVolume({{Eigen::Vector3d::Zero(), 0.05}}, 0.001), 1e-12);
+}
+
+struct Target {
+  const char* label;
+  std::string urdf;
+  std::map<std::string, std::string> packages;
+  const char* tip;
+  std::vector<std::string> links;
+};
+
+std::vector<Target> targets() {
+  return {{"fr3", shared("robots/fr3/resources/fr3/fr3.urdf"),
+           {{"franka_description", shared("robots/fr3/resources/fr3")}}, "fr3_hand_tcp",
+           {"fr3_link0", "fr3_link1", "fr3_link2", "fr3_link3", "fr3_link4", "fr3_link5", "fr3_link6", "fr3_link7", "fr3_hand"}},
+          {"iiwa14", shared("robots/iiwa14/iiwa_description/urdf/iiwa14_mesh_collision.urdf"),
+           {{"drake_models", shared("robots/iiwa14")}}, "iiwa_link_ee",
+           {"iiwa_link_0", "iiwa_link_1", "iiwa_link_2", "iiwa_link_3", "iiwa_link_4", "iiwa_link_5", "iiwa_link_6", "iiwa_link_7"}}};
+}
+
+class RealRobotCover : public ::testing::TestWithParam<Target> {};
+
+// issue targets: full coverage at 1 mm with at most 64 spheres and a whole-robot excess <= 2.0,
+// deterministic to the byte
+TEST_P(RealRobotCover, MeetsTheTargetsAndIsDeterministic) {
+  const Target& t = GetParam();
+  const auto model = RobotModel::loadUrdf(t.urdf, "", t.tip, t.packages);
+  ASSERT_TRUE(model.ok()) << model.message();
+  SphereFitOptions options;
+  options.links = t.links;
+  const auto fit = fitRobot(*model, options);
+  ASSERT_TRUE(fit.ok()) << fit.message();
+  ASSERT_EQ(fit->stats.size(), t.links.size());
+  double uv = 0, mv = 0;
+  for (const auto& s : fit->stats) {
+    EXPECT_EQ(s.coverage, 1.0) << s.link;
+    EXPECT_LE(s.max_gap_m, options.tolerance_m) << s.link;
+    uv += s.union_volume_m3;
+    mv += s.mesh_volume_m3;
+  }
+  EXPECT_LE(fit->cover.sphereCount(), 64u);
+  EXPECT_LE(uv / mv, 2.0) << t.label;
+  // every link mesh, checked independently here with a different sampler seed density
+  for (std::size_t l = 0; l < t.links.size(); ++l) {
+    const Link& link = model->links()[static_cast<std::size_t>(model->linkIndex(t.links[l]))];
+    const auto mesh = linkMesh(link, nullptr);
+    ASSERT_TRUE(mesh.ok());
+    for (const auto& v : mesh->vertices) {
+      double gap = std::numeric_limits<double>::infinity();
+      for (const auto& s : fit->cover.links[l].spheres) gap = std::min(gap, (v - s.center_link_m).norm() - s.radius_m);
+      ASSERT_LE(gap, 0.0) << t.links[l];
+    }
+  }
+  const auto again = fitRobot(*model, options);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(writeSphereCover(again->cover), writeSphereCover(fit->cover));
+  // the report survives the YAML round trip
+  const auto back = parseSphereCover(writeSphereCover(fit->cover), "s.yaml");
+  ASSERT_TRUE(back.ok()) << back.message();
+  ASSERT_EQ(back->stats.size(), fit->stats.size());
+  EXPECT_EQ(back->stats[0].union_volume_m3, fit->stats[0].union_volume_m3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, RealRobotCover, ::testing::ValuesIn(targets()),
+                         [](const ::testing::TestParamInfo<Target>& p) { return std::string(p.param.label); });
+
+TEST(SphereFitter, MissingCollisionMeshIsAnErrorNamingLinkAndPath) {
+  // FR3 without the package mapping: the meshes cannot be found
+  const auto model = RobotModel::loadUrdf(shared("robots/fr3/resources/fr3/fr3.urdf"), "", "fr3_hand_tcp");
+  ASSERT_TRUE(model.ok());
+  SphereFitOptions options;
+  options.links = {"fr3_link3"};
+  const auto fit = fitRobot(*model, options);
+  ASSERT_FALSE(fit.ok());
+  EXPECT_EQ(fit.errors()[0].key, "link fr3_link3");
+  EXPECT_NE(fit.errors()[0].file.find("package://franka_description/meshes/robot_arms/fr3/collision/link3.stl"),
+            std::string::npos);
+}
+
+TEST(SphereFitter, UnknownLinkAndTooSmallBudgetAreRefused) {
+  const auto model = RobotModel::loadUrdf(shared("robots/fr3/resources/fr3/fr3.urdf"), "", "fr3_hand_tcp",
+                                          {{"franka_description", shared("robots/fr3/resources/fr3")}});
+  ASSERT_TRUE(model.ok());
+  SphereFitOptions options;
+  options.links = {"fr3_link9"};
+  EXPECT_FALSE(fitRobot(*model, options).ok());
+  options.links = {"fr3_link1", "fr3_link2"};
+  options.max_spheres_total = 1;
+  const auto fit = fitRobot(*model, options);
+  ASSERT_FALSE(fit.ok());
+  EXPECT_EQ(fit.errors()[0].key, "--max-spheres");
+}
+
+}  // namespace
+}  // namespace tangent::constraints
