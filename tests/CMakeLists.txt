@@ -33,6 +33,10 @@ if(TANGENT_BUILD_TESTS)
     SOURCES constraints/kinematics_alloc_test.cpp
     LIBS tangent::constraints)
 
+  tangent_add_test(golden_tests
+    SOURCES golden/sphere_cover_golden_test.cpp
+    LIBS tangent::constraints)
+
   find_package(OpenCV REQUIRED COMPONENTS core calib3d)
   tangent_add_test(calib_tests
     SOURCES calib/camera_model_test.cpp calib/camera_io_test.cpp
@@ -57,7 +61,10 @@ if(TANGENT_BUILD_TESTS)
     ${PROJECT_SOURCE_DIR}/data/samples/scene
     ${PROJECT_SOURCE_DIR}/data/samples/scene/cam_right_opencv.yaml
     ${PROJECT_SOURCE_DIR}/data/samples/scene/cam_top_ros.yaml
-    ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml)
+    ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml
+    ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3_spheres.yaml
+    ${PROJECT_SOURCE_DIR}/data/robots/iiwa14/iiwa14.yaml
+    ${PROJECT_SOURCE_DIR}/data/robots/iiwa14/iiwa14_spheres.yaml)
   set_tests_properties(cli.validate_samples PROPERTIES PASS_REGULAR_EXPRESSION "^ok\n$")
   add_test(NAME cli.validate_rejects COMMAND ${TANGENT_BIN} validate
     ${CMAKE_CURRENT_SOURCE_DIR}/constraints/testdata/malformed/box_rotation_det.yaml)

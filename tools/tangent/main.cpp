@@ -95,6 +95,17 @@ int main(int argc, char** argv) {
     tangent::tools::printFk(r, *q, json, std::cout);
   });
 
+  auto* simplify = robot->add_subcommand(
+      "simplify", "Write one closed capsule mesh (OBJ, link frame) per link, enclosing its collision mesh");
+  std::string simplify_dir;
+  common(simplify);
+  simplify->add_option("-o,--output", simplify_dir, "folder for <link>.obj")->required();
+  simplify->callback([&] {
+    const auto r = load();
+    auto written = tangent::tools::simplifyRobot(r.model, simplify_dir, std::cout);
+    if (!written) fail(written.errors().front().str());
+  });
+
   // spheres
   auto* spheres = app.add_subcommand("spheres", "Sphere cover of the robot's link meshes (collision, else visual)");
   std::string spheres_robot, spheres_out, view_path;
@@ -123,7 +134,7 @@ int main(int argc, char** argv) {
       std::string why;
       if (!tangent::tools::parsePackage(spec, &packages, &why)) fail(why);
     }
-    auto loaded = tangent::tools::loadRobot(spheres_robot, packages, "", "", tip_link);
+    auto loaded = tangent::tools::loadRobot(spheres_robot, packages, "", "", tip_link, /*use_config_spheres=*/false);
     if (!loaded) fail(loaded.errors().front().str());
     const auto& model = loaded->model;
     fit_options.links = spheres_links;

@@ -1,10 +1,16 @@
 #include "robot_cmd.hpp"
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <limits>
 #include <sstream>
 
+#include "tangent/constraints/detail/yaml_writer.hpp"
 #include "tangent/constraints/kinematics.hpp"
 #include "tangent/constraints/robot_config.hpp"
 
@@ -14,7 +20,7 @@ using namespace tangent::constraints;
 
 Result<LoadedRobot> loadRobot(const std::string& robot, const std::map<std::string, std::string>& packages,
                               const std::string& spheres_path, const std::string& base_link,
-                              const std::string& tip_link) {
+                              const std::string& tip_link, bool use_config_spheres) {
   const bool is_urdf = robot.size() > 5 && (robot.substr(robot.size() - 5) == ".urdf" ||
                                             robot.substr(robot.size() - 4) == ".xml");
   std::optional<Result<RobotModel>> model;
@@ -27,7 +33,7 @@ Result<LoadedRobot> loadRobot(const std::string& robot, const std::map<std::stri
     if (!base_link.empty()) config.value().base_link = base_link;
     if (!tip_link.empty()) config.value().tip_link = tip_link;
     model.emplace(RobotModel::load(*config, packages));
-    if (spheres.empty() && !config->spheres.empty()) spheres = config->resolve(config->spheres);
+    if (use_config_spheres && spheres.empty() && !config->spheres.empty()) spheres = config->resolve(config->spheres);
   }
   if (!model->ok()) return model->errors();
   LoadedRobot out{std::move(*model).value(), std::nullopt};
@@ -171,6 +177,112 @@ void printFk(const LoadedRobot& r, const Eigen::VectorXd& q, bool json, std::ost
       }
     }
   }
+}
+
+}  // namespace tangent::tools
+
+namespace tangent::tools {
+
+bool Capsule::contains(const Eigen::Vector3d& p, double slack) const {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm() <= radius_m + slack;
+}
+
+Capsule enclosingCapsule(const TriangleMesh& mesh) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& v : mesh.vertices) mean += v;
+  mean /= static_cast<double>(mesh.vertices.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& v : mesh.vertices) cov += (v - mean) * (v - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Vector3d u = eig.eigenvectors().col(2);
+  if (u[0] + 1e-3 * u[1] + 1e-6 * u[2] < 0) u = -u;  // deterministic sign
+  // the axis passes through the centre of the points' cross-section bounding circle
+  double r = 0;
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d d = v - mean;
+    r = std::max(r, (d - d.dot(u) * u).norm());
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d d = v - mean;
+    const double t = d.dot(u), radial = (d - t * u).norm();
+    const double reach = std::sqrt(std::max(0.0, r * r - radial * radial));
+    lo = std::min(lo, t + reach);
+    hi = std::max(hi, t - reach);
+  }
+  if (lo > hi) lo = hi = (lo + hi) / 2;
+  Capsule c{mean + lo * u, mean + hi * u, std::nextafter(r, 1.0)};
+  return c;
+}
+
+TriangleMesh capsuleMesh(const Capsule& c, int segments, int rings) {
+  // local frame: z along the segment
+  Eigen::Vector3d z = c.b - c.a;
+  const double len = z.norm();
+  z = len > 0 ? Eigen::Vector3d(z / len) : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d x = z.unitOrthogonal(), y = z.cross(x);
+  // facets lie inside their circumscribing sphere by at most cos(half angle) per direction
+  const double scale = 1.0 / (std::cos(M_PI / segments) * std::cos(M_PI / (4 * rings)));
+  const double R = c.radius_m * scale;
+  TriangleMesh m;
+  auto ringAt = [&](const Eigen::Vector3d& centre, double polar) {  // polar in [0, pi]
+    for (int s = 0; s < segments; ++s) {
+      const double az = 2 * M_PI * s / segments;
+      m.vertices.push_back(centre + R * (std::sin(polar) * (std::cos(az) * x + std::sin(az) * y) + std::cos(polar) * z));
+    }
+  };
+  m.vertices.push_back(c.b + R * z);  // top pole
+  for (int i = 1; i <= rings; ++i) ringAt(c.b, M_PI / 2 * i / rings);
+  for (int i = 0; i < rings; ++i) ringAt(c.a, M_PI / 2 + M_PI / 2 * i / rings);
+  m.vertices.push_back(c.a - R * z);  // bottom pole
+  const int total_rings = 2 * rings;
+  const int bottom = static_cast<int>(m.vertices.size()) - 1;
+  for (int s = 0; s < segments; ++s) m.triangles.emplace_back(0, 1 + s, 1 + (s + 1) % segments);
+  for (int r = 0; r + 1 < total_rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const int p = 1 + r * segments + s, q = 1 + r * segments + (s + 1) % segments;
+      m.triangles.emplace_back(p, p + segments, q + segments);
+      m.triangles.emplace_back(p, q + segments, q);
+    }
+  const int last = 1 + (total_rings - 1) * segments;
+  for (int s = 0; s < segments; ++s) m.triangles.emplace_back(bottom, last + (s + 1) % segments, last + s);
+  return m;
+}
+
+std::string toObj(const TriangleMesh& mesh, const std::string& comment) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "# " << comment << "\n";
+  for (const auto& v : mesh.vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+  for (const auto& t : mesh.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  return out.str();
+}
+
+Result<std::map<std::string, std::string>> simplifyRobot(const RobotModel& model, const std::string& dir,
+                                                         std::ostream& out) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Diagnostics{{dir, 0, 0, "-o", "cannot create folder: " + ec.message()}};
+  std::map<std::string, std::string> written;
+  for (const auto& link : model.links()) {
+    if (link.geometry.empty()) continue;
+    std::vector<std::string> warnings;
+    auto mesh = linkMesh(link, &warnings);
+    if (!mesh) return mesh.errors();
+    const Capsule c = enclosingCapsule(*mesh);
+    const TriangleMesh capsule = capsuleMesh(c);
+    const std::string path = (std::filesystem::path(dir) / (link.name + ".obj")).string();
+    char line[200];
+    std::snprintf(line, sizeof line, "capsule around %s: r = %.4f m, length = %.4f m (tangent robot simplify)",
+                  link.name.c_str(), c.radius_m, (c.b - c.a).norm());
+    if (auto e = detail::writeTextFileAtomic(path, toObj(capsule, line)); !e.empty()) return e;
+    out << line << '\n';
+    written[link.name] = path;
+  }
+  return written;
 }
 
 }  // namespace tangent::tools
