@@ -125,3 +125,7 @@ endif()
 if(TANGENT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+if(TANGENT_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

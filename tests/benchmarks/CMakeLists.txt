@@ -1,0 +1,7 @@
+# Google Benchmark targets (TANGENT_BUILD_BENCHMARKS=ON); not part of ctest: figures, not tests.
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl REQUIRED)
+add_executable(kinematics_benchmark kinematics_benchmark.cpp)
+target_link_libraries(kinematics_benchmark PRIVATE tangent::constraints benchmark::benchmark urdfdom::urdfdom_model
+  orocos-kdl tangent_warnings)
+target_compile_definitions(kinematics_benchmark PRIVATE TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
