@@ -1,6 +1,7 @@
 #include "tangent/constraints/mesh.hpp"
 
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -70,6 +71,9 @@ Result<TriangleMesh> loadMesh(const std::string& path) {
   Assimp::Importer importer;
   // drop point and line primitives; keep everything as triangles in one coordinate frame
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // URDF takes mesh coordinates as authored in the link frame; assimp would otherwise rotate a
+  // Z_UP Collada file into its own Y-up convention. Collada <unit> scaling is still applied.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType |
                 aiProcess_JoinIdenticalVertices);

@@ -1,5 +1,7 @@
 #include "tangent/constraints/sphere_fitter.hpp"
 
+#include <urdf_parser/urdf_parser.h>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
@@ -10,6 +12,8 @@
 #include <cstdint>
 #include <mutex>
 #include <thread>
+
+#include "tangent/constraints/detail/yaml_reader.hpp"
 #include <random>
 
 namespace tangent::constraints {
@@ -535,6 +539,57 @@ Result<RobotFit> fitRobot(const RobotModel& model, const SphereFitOptions& optio
   }
   fit.cover.stats = fit.stats;
   return fit;
+}
+
+}  // namespace tangent::constraints
+
+namespace tangent::constraints {
+
+Result<std::vector<LinkCoverStats>> scoreCover(const RobotModel& model, const SphereCover& cover,
+                                               const SphereFitOptions& options) {
+  std::vector<LinkCoverStats> out;
+  for (const auto& ls : cover.links) {
+    const int i = model.linkIndex(ls.link);
+    if (i < 0) return Diagnostics{{"", 0, 0, "links", "link '" + ls.link + "' of the cover is not in the robot"}};
+    std::vector<std::string> ignored;
+    auto mesh = linkMesh(model.links()[static_cast<std::size_t>(i)], &ignored);
+    if (!mesh) return mesh.errors();
+    LinkCoverStats s;
+    s.link = ls.link;
+    s.spheres = static_cast<int>(ls.spheres.size());
+    s.triangles = static_cast<int>(mesh->triangles.size());
+    s.open_edges = mesh->openEdges();
+    s.union_volume_m3 = unionVolume(ls.spheres, options.voxel_m);
+    s.mesh_volume_m3 = mesh->volume();
+    checkCover(*mesh, ls.spheres, options.tolerance_m, &s);
+    out.push_back(s);
+  }
+  return out;
+}
+
+Result<SphereCover> coverFromUrdfSpheres(const std::string& urdf_path) {
+  Diagnostics errors;
+  auto text = detail::readTextFile(urdf_path, &errors);
+  if (!text) return errors;
+  const auto urdf = urdf::parseURDF(*text);
+  if (!urdf) return Diagnostics{{urdf_path, 0, 0, "", "invalid URDF"}};
+  SphereCover cover;
+  cover.robot = urdf->getName();
+  cover.source_urdf = urdf_path;
+  std::vector<urdf::LinkSharedPtr> links;
+  urdf->getLinks(links);
+  std::sort(links.begin(), links.end(), [](const auto& a, const auto& b) { return a->name < b->name; });
+  for (const auto& link : links) {
+    LinkSpheres ls{link->name, {}};
+    for (const auto& c : link->collision_array) {
+      if (!c || !c->geometry || c->geometry->type != urdf::Geometry::SPHERE) continue;
+      const auto& p = c->origin.position;
+      ls.spheres.push_back({Vec(p.x, p.y, p.z), static_cast<const urdf::Sphere&>(*c->geometry).radius});
+    }
+    if (!ls.spheres.empty()) cover.links.push_back(ls);
+  }
+  if (cover.links.empty()) return Diagnostics{{urdf_path, 0, 0, "", "no <collision><sphere> elements"}};
+  return cover;
 }
 
 }  // namespace tangent::constraints

@@ -38,6 +38,17 @@ TEST(Mesh, ReadsGltfVisualMeshes) {
   EXPECT_LT(gltf->bounds().diagonal().norm(), 1.0);  // metres, not millimetres
 }
 
+TEST(Mesh, ColladaUnitsApplyAndTheAxesStayAsAuthored) {
+  // a tetrahedron authored in millimetres, Z_UP: it must come out in metres, z still up
+  const auto dae = loadMesh(std::string(TANGENT_TEST_DATA_DIR) + "/constraints/testdata/tetra_mm_zup.dae");
+  ASSERT_TRUE(dae.ok()) << dae.message();
+  EXPECT_EQ(dae->triangles.size(), 4u);
+  EXPECT_NEAR(dae->bounds().max().z(), 0.1, 1e-9);
+  EXPECT_NEAR(dae->bounds().min().z(), 0.0, 1e-9);
+  EXPECT_NEAR(dae->volume(), 0.1 * 0.1 * 0.1 / 6, 1e-9);
+  EXPECT_EQ(dae->openEdges(), 0);
+}
+
 TEST(Mesh, PrimitivesAreClosedAndContainTheTrueShape) {
   LinkGeometry box;
   box.kind = LinkGeometry::Kind::kBox;

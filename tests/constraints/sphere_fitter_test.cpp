@@ -152,6 +152,29 @@ TEST_P(RealRobotCover, MeetsTheTargetsAndIsDeterministic) {
 INSTANTIATE_TEST_SUITE_P(Robots, RealRobotCover, ::testing::ValuesIn(targets()),
                          [](const ::testing::TestParamInfo<Target>& p) { return std::string(p.param.label); });
 
+TEST(SphereFitter, ScoresDrakesHandMadeSetAndFindsItsGaps) {
+  // the reference of the issue: Drake's 46-sphere iiwa14 set leaves gaps above 10 cm on link 1
+  // at an excess ratio of about 1.65; the checker must see both
+  const Target iiwa = targets()[1];
+  const auto model = RobotModel::loadUrdf(iiwa.urdf, "", iiwa.tip, iiwa.packages);
+  ASSERT_TRUE(model.ok());
+  const auto drake = coverFromUrdfSpheres(shared("robots/iiwa14/iiwa_description/urdf/iiwa14_spheres_dense_collision.urdf"));
+  ASSERT_TRUE(drake.ok()) << drake.message();
+  EXPECT_EQ(drake->sphereCount(), 46u);
+  const auto scored = scoreCover(*model, *drake, SphereFitOptions{});
+  ASSERT_TRUE(scored.ok()) << scored.message();
+  double uv = 0, mv = 0;
+  for (const auto& s : *scored) {
+    uv += s.union_volume_m3;
+    mv += s.mesh_volume_m3;
+    if (s.link == "iiwa_link_1") {
+      EXPECT_LT(s.coverage, 0.6);
+      EXPECT_GT(s.max_gap_m, 0.1);
+    }
+  }
+  EXPECT_NEAR(uv / mv, 1.65, 0.03);
+}
+
 TEST(SphereFitter, MissingCollisionMeshIsAnErrorNamingLinkAndPath) {
   // FR3 without the package mapping: the meshes cannot be found
   const auto model = RobotModel::loadUrdf(shared("robots/fr3/resources/fr3/fr3.urdf"), "", "fr3_hand_tcp");

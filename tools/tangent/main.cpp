@@ -112,7 +112,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> spheres_links, spheres_packages;
   tangent::constraints::SphereFitOptions fit_options;
   spheres->add_option("ROBOT", spheres_robot, "robot config (tangent/robot YAML) or URDF")->required();
-  spheres->add_option("-o,--output", spheres_out, "sphere cover YAML to write")->required();
+  std::string check_path;
+  auto* out_opt = spheres->add_option("-o,--output", spheres_out, "sphere cover YAML to write");
+  auto* check_opt = spheres->add_option(
+      "--check", check_path,
+      "instead of fitting, score an existing cover: our YAML, or a URDF with <collision><sphere> elements");
+  out_opt->excludes(check_opt);
   spheres->add_option("--links", spheres_links, "links to cover (default: every link with geometry)")->delimiter(',');
   spheres->add_option("--max-spheres-per-link", fit_options.max_spheres_per_link, "upper bound per link")
       ->check(CLI::Range(1, 64))->capture_default_str();
@@ -137,6 +142,17 @@ int main(int argc, char** argv) {
     auto loaded = tangent::tools::loadRobot(spheres_robot, packages, "", "", tip_link, /*use_config_spheres=*/false);
     if (!loaded) fail(loaded.errors().front().str());
     const auto& model = loaded->model;
+    if (!check_path.empty()) {
+      const bool urdf = check_path.size() > 5 && check_path.substr(check_path.size() - 5) == ".urdf";
+      auto cover = urdf ? tangent::constraints::coverFromUrdfSpheres(check_path)
+                        : tangent::constraints::readSphereCover(check_path);
+      if (!cover) fail(cover.errors().front().str());
+      auto scored = tangent::constraints::scoreCover(model, *cover, fit_options);
+      if (!scored) fail(scored.errors().front().str());
+      tangent::tools::printCoverTable(*scored, fit_options.tolerance_m, std::cout);
+      return;
+    }
+    if (spheres_out.empty()) fail("give -o FILE (or --check COVER)");
     fit_options.links = spheres_links;
     const bool tty = isatty(2);
     fit_options.progress = [tty](int done, int total, const std::string& link) {

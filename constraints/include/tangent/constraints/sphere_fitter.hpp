@@ -56,6 +56,15 @@ struct RobotFit {
   std::vector<std::string> warnings;
 };
 
+// Score an existing cover (ours, or one read from elsewhere) against `model`'s link meshes with
+// the same check and volumes as a fit; links of the cover that the model lacks are errors.
+Result<std::vector<LinkCoverStats>> scoreCover(const RobotModel& model, const SphereCover& cover,
+                                               const SphereFitOptions& options);
+
+// The spheres of a URDF's <collision><sphere> elements (e.g. Drake's hand-made iiwa sets), as a
+// cover in each link's frame.
+Result<SphereCover> coverFromUrdfSpheres(const std::string& urdf_path);
+
 // Every selected link of `model`; errors name the link and mesh path.
 Result<RobotFit> fitRobot(const RobotModel& model, const SphereFitOptions& options);
 
