@@ -43,7 +43,7 @@ TEST(Mesh, ColladaUnitsApplyAndTheAxesStayAsAuthored) {
   const auto dae = loadMesh(std::string(TANGENT_TEST_DATA_DIR) + "/constraints/testdata/tetra_mm_zup.dae");
   ASSERT_TRUE(dae.ok()) << dae.message();
   EXPECT_EQ(dae->triangles.size(), 4u);
-  EXPECT_NEAR(dae->bounds().max().z(), 0.1, 1e-9);
+  EXPECT_NEAR(dae->bounds().max().z(), 0.1, 1e-7);  // assimp stores floats
   EXPECT_NEAR(dae->bounds().min().z(), 0.0, 1e-9);
   EXPECT_NEAR(dae->volume(), 0.1 * 0.1 * 0.1 / 6, 1e-9);
   EXPECT_EQ(dae->openEdges(), 0);
