@@ -109,6 +109,9 @@ if(TANGENT_BUILD_TESTS)
     "'${TANGENT_BIN}' spheres '${FR3_SHARED}/fr3.urdf' --tip-link fr3_hand_tcp --links fr3_link1 -o '${CMAKE_CURRENT_BINARY_DIR}/never.yaml' 2>&1; test $? -eq 1 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/never.yaml'")
   set_tests_properties(cli.spheres_missing_meshes PROPERTIES PASS_REGULAR_EXPRESSION
     "tangent: error: package://franka_description/meshes/robot_arms/fr3/collision/link1.stl:0:0: link fr3_link1: mesh file not found")
+  add_test(NAME cli.spheres_glb COMMAND sh -c
+    "'${TANGENT_BIN}' spheres '${FR3_SHARED}/fr3.urdf' --package franka_description=${FR3_SHARED} --tip-link fr3_hand_tcp --links fr3_link3 --max-spheres 3 -o '${CMAKE_CURRENT_BINARY_DIR}/g.yaml' --view '${CMAKE_CURRENT_BINARY_DIR}/g.glb' && head -c 4 '${CMAKE_CURRENT_BINARY_DIR}/g.glb'")
+  set_tests_properties(cli.spheres_glb PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*g.glb.*glTF")
   add_test(NAME cli.spheres_bad_view COMMAND sh -c
     "'${TANGENT_BIN}' spheres '${FR3_SHARED}/fr3.urdf' --package franka_description=${FR3_SHARED} --tip-link fr3_hand_tcp --links fr3_link1 -o '${CMAKE_CURRENT_BINARY_DIR}/v.yaml' --view x.obj 2>&1; test $? -eq 1")
   set_tests_properties(cli.spheres_bad_view PROPERTIES PASS_REGULAR_EXPRESSION "tangent: error: .*--view")

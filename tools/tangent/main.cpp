@@ -129,11 +129,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-4, 0.1))->capture_default_str();
   spheres->add_option("--package", spheres_packages, "package:// root as NAME=PATH (repeatable)");
   spheres->add_option("--tip-link", tip_link, "last link of the chain, for a URDF that branches");
-  spheres->add_option("--view", view_path, "also write a PLY picture of meshes and spheres (mid-range pose)");
+  spheres->add_option("--view", view_path, "also write a picture of meshes and spheres, .glb or .ply (mid-range pose)");
   spheres->callback([&] {
     // refuse a bad picture name before minutes of work, not after
-    if (!view_path.empty() && (view_path.size() < 5 || view_path.substr(view_path.size() - 4) != ".ply"))
-      fail("--view " + view_path + ": only .ply pictures are written");
+    if (!view_path.empty() && !tangent::tools::isViewFile(view_path))
+      fail("--view " + view_path + ": the picture must be a .ply or .glb file");
     std::map<std::string, std::string> packages;
     for (const auto& spec : spheres_packages) {
       std::string why;
@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
         const auto& l = model.limits()[static_cast<std::size_t>(i)];
         q[i] = std::isfinite(l.lower + l.upper) ? (l.lower + l.upper) / 2 : 0.0;
       }
-      if (auto errors = tangent::tools::writeCoverPly(view_path, model, fit->cover, q); !errors.empty())
+      if (auto errors = tangent::tools::writeCoverView(view_path, model, fit->cover, q); !errors.empty())
         fail(errors.front().str());
       std::cout << "wrote " << view_path << '\n';
     }

@@ -1,5 +1,12 @@
 #include "spheres_cmd.hpp"
 
+#include <assimp/Exporter.hpp>
+#include <assimp/material.h>
+#include <assimp/scene.h>
+
+#include <array>
+#include <cmath>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -35,61 +42,137 @@ void printCoverTable(const std::vector<LinkCoverStats>& stats, double tolerance_
   out << line;
 }
 
-Diagnostics writeCoverPly(const std::string& path, const RobotModel& model, const SphereCover& cover,
-                          const Eigen::VectorXd& q) {
-  if (path.size() < 4 || path.substr(path.size() - 4) != ".ply")
-    return {{path, 0, 0, "--view", "only .ply output is supported"}};
+namespace {
+
+struct Part {
+  std::string name;
+  TriangleMesh mesh;  // base frame
+  std::array<int, 3> rgb;
+};
+
+TriangleMesh uvSphere(const Eigen::Vector3d& centre, double radius) {
+  TriangleMesh m;
+  const int rings = 12, segments = 24;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = M_PI * i / rings, ph = 2 * M_PI * j / segments;
+      m.vertices.push_back(centre + radius * Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+    }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const int a = i * segments + j, b = i * segments + (j + 1) % segments;
+      m.triangles.emplace_back(a, a + segments, b + segments);
+      m.triangles.emplace_back(a, b + segments, b);
+    }
+  return m;
+}
+
+std::string plyText(const std::vector<Part>& parts, const std::string& comment) {
+  std::size_t nv = 0, nf = 0;
+  for (const auto& p : parts) {
+    nv += p.mesh.vertices.size();
+    nf += p.mesh.triangles.size();
+  }
+  std::ostringstream out;
+  out << "ply\nformat ascii 1.0\ncomment " << comment << "\nelement vertex " << nv
+      << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+      << "property uchar blue\nelement face " << nf << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& p : parts)
+    for (const auto& v : p.mesh.vertices)
+      out << static_cast<float>(v.x()) << ' ' << static_cast<float>(v.y()) << ' ' << static_cast<float>(v.z()) << ' '
+          << p.rgb[0] << ' ' << p.rgb[1] << ' ' << p.rgb[2] << '\n';
+  std::size_t offset = 0;
+  for (const auto& p : parts) {
+    for (const auto& f : p.mesh.triangles)
+      out << "3 " << f[0] + offset << ' ' << f[1] + offset << ' ' << f[2] + offset << '\n';
+    offset += p.mesh.vertices.size();
+  }
+  return out.str();
+}
+
+// binary glTF through assimp's exporter: one mesh and one material per part
+Diagnostics writeGlb(const std::string& path, const std::vector<Part>& parts) {
+  aiScene scene;
+  scene.mRootNode = new aiNode("tangent");
+  scene.mNumMeshes = scene.mNumMaterials = static_cast<unsigned>(parts.size());
+  scene.mMeshes = new aiMesh*[parts.size()];
+  scene.mMaterials = new aiMaterial*[parts.size()];
+  scene.mRootNode->mNumMeshes = scene.mNumMeshes;
+  scene.mRootNode->mMeshes = new unsigned[parts.size()];
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const Part& p = parts[i];
+    auto* mesh = new aiMesh;
+    mesh->mName = p.name;
+    mesh->mMaterialIndex = static_cast<unsigned>(i);
+    mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    mesh->mNumVertices = static_cast<unsigned>(p.mesh.vertices.size());
+    mesh->mVertices = new aiVector3D[mesh->mNumVertices];
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v)
+      mesh->mVertices[v] = aiVector3D(static_cast<float>(p.mesh.vertices[v].x()), static_cast<float>(p.mesh.vertices[v].y()),
+                                      static_cast<float>(p.mesh.vertices[v].z()));
+    mesh->mNumFaces = static_cast<unsigned>(p.mesh.triangles.size());
+    mesh->mFaces = new aiFace[mesh->mNumFaces];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      mesh->mFaces[f].mNumIndices = 3;
+      mesh->mFaces[f].mIndices = new unsigned[3];
+      for (int k = 0; k < 3; ++k) mesh->mFaces[f].mIndices[k] = static_cast<unsigned>(p.mesh.triangles[f][k]);
+    }
+    scene.mMeshes[i] = mesh;
+    auto* material = new aiMaterial;
+    const aiColor4D colour(p.rgb[0] / 255.f, p.rgb[1] / 255.f, p.rgb[2] / 255.f, p.name.rfind("spheres", 0) == 0 ? 0.45f : 1.f);
+    material->AddProperty(&colour, 1, AI_MATKEY_COLOR_DIFFUSE);
+    material->AddProperty(&colour, 1, AI_MATKEY_BASE_COLOR);
+    const aiString name(p.name);
+    material->AddProperty(&name, AI_MATKEY_NAME);
+    scene.mMaterials[i] = material;
+    scene.mRootNode->mMeshes[i] = static_cast<unsigned>(i);
+  }
+  Assimp::Exporter exporter;
+  const std::string tmp = path + ".tmp";
+  if (exporter.Export(&scene, "glb2", tmp) != AI_SUCCESS) {
+    std::remove(tmp.c_str());
+    return {{path, 0, 0, "--view", std::string("cannot write GLB: ") + exporter.GetErrorString()}};
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) return {{path, 0, 0, "--view", "cannot write GLB"}};
+  return {};
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+bool isViewFile(const std::string& path) { return endsWith(path, ".ply") || endsWith(path, ".glb"); }
+
+Diagnostics writeCoverView(const std::string& path, const RobotModel& model, const SphereCover& cover,
+                           const Eigen::VectorXd& q) {
+  if (!isViewFile(path)) return {{path, 0, 0, "--view", "the picture must be a .ply or .glb file"}};
   Kinematics kin(model);
   kin.update(q);
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<std::array<int, 3>> colours;
-  std::vector<Eigen::Vector3i> faces;
+  std::vector<Part> parts;
   std::vector<std::string> ignored;
   for (const auto& link : model.links()) {
     if (link.geometry.empty() || !cover.find(link.name)) continue;
     auto mesh = linkMesh(link, &ignored);
     if (!mesh) return mesh.errors();
-    const int offset = static_cast<int>(vertices.size());
-    for (const auto& v : mesh->vertices) {
-      vertices.push_back(kin.pointInBase(model.linkIndex(link.name), v));
-      colours.push_back({170, 170, 170});
-    }
-    for (const auto& t : mesh->triangles) faces.push_back(t.array() + offset);
+    Part part{"mesh " + link.name, {}, {170, 170, 170}};
+    part.mesh.append(*mesh, kin.T_base_link(model.linkIndex(link.name)));
+    parts.push_back(std::move(part));
   }
-  // spheres as UV spheres, one colour per link
+  // spheres, one colour per link
   const int palette[8][3] = {{230, 25, 75}, {60, 180, 75}, {0, 130, 200}, {245, 130, 48},
                              {145, 30, 180}, {70, 240, 240}, {240, 50, 230}, {210, 245, 60}};
   int colour = 0;
   for (const auto& ls : cover.links) {
     const int li = model.linkIndex(ls.link);
     const auto* c = palette[colour++ % 8];
-    for (const auto& s : ls.spheres) {
-      const Eigen::Vector3d centre = kin.pointInBase(li, s.center_link_m);
-      const int rings = 12, segments = 24;
-      const int offset = static_cast<int>(vertices.size());
-      for (int i = 0; i <= rings; ++i)
-        for (int j = 0; j < segments; ++j) {
-          const double th = M_PI * i / rings, ph = 2 * M_PI * j / segments;
-          vertices.push_back(centre + s.radius_m * Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
-          colours.push_back({c[0], c[1], c[2]});
-        }
-      for (int i = 0; i < rings; ++i)
-        for (int j = 0; j < segments; ++j) {
-          const int a = offset + i * segments + j, b = offset + i * segments + (j + 1) % segments;
-          faces.push_back(Eigen::Vector3i(a, a + segments, b + segments));
-          faces.push_back(Eigen::Vector3i(a, b + segments, b));
-        }
-    }
+    Part part{"spheres " + ls.link, {}, {c[0], c[1], c[2]}};
+    for (const auto& s : ls.spheres) part.mesh.append(uvSphere(kin.pointInBase(li, s.center_link_m), s.radius_m));
+    parts.push_back(std::move(part));
   }
-  std::ostringstream out;
-  out << "ply\nformat ascii 1.0\ncomment tangent sphere cover of " << cover.robot << "\nelement vertex " << vertices.size()
-      << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
-      << "property uchar blue\nelement face " << faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (std::size_t i = 0; i < vertices.size(); ++i)
-    out << static_cast<float>(vertices[i].x()) << ' ' << static_cast<float>(vertices[i].y()) << ' '
-        << static_cast<float>(vertices[i].z()) << ' ' << colours[i][0] << ' ' << colours[i][1] << ' ' << colours[i][2] << '\n';
-  for (const auto& f : faces) out << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
-  return detail::writeTextFileAtomic(path, out.str());
+  if (endsWith(path, ".glb")) return writeGlb(path, parts);
+  return detail::writeTextFileAtomic(path, plyText(parts, "tangent sphere cover of " + cover.robot));
 }
 
 }  // namespace tangent::tools

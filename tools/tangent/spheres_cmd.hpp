@@ -9,9 +9,10 @@ namespace tangent::tools {
 
 void printCoverTable(const std::vector<constraints::LinkCoverStats>& stats, double tolerance_m, std::ostream& out);
 
-// ASCII PLY of the link meshes (grey) and the spheres (one colour per link) in the base frame at
-// joint positions q; a file name ending in .glb is refused with the reason (PLY only).
-Diagnostics writeCoverPly(const std::string& path, const constraints::RobotModel& model,
-                          const constraints::SphereCover& cover, const Eigen::VectorXd& q);
+// The link meshes (grey) and the spheres (one colour per link, translucent in GLB) in the base
+// frame at joint positions q, as ASCII PLY or binary glTF (.glb), chosen by the file name.
+bool isViewFile(const std::string& path);
+Diagnostics writeCoverView(const std::string& path, const constraints::RobotModel& model,
+                           const constraints::SphereCover& cover, const Eigen::VectorXd& q);
 
 }  // namespace tangent::tools
