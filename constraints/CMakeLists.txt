@@ -12,5 +12,6 @@ tangent_add_library(constraints
     src/kinematics.cpp
     src/mesh.cpp
     src/sphere_fitter.cpp
+    src/atacom.cpp
   PUBLIC Eigen3::Eigen yaml-cpp
   PRIVATE urdfdom::urdfdom_model assimp::assimp Threads::Threads)

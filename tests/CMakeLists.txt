@@ -5,13 +5,13 @@ if(TANGENT_BUILD_TESTS)
 
   # one test executable per module; sources mirror the library sources
   function(tangent_add_test name)
-    cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
     add_executable(${name} ${T_SOURCES})
     target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main tangent_warnings)
     target_compile_definitions(${name} PRIVATE
       TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       TANGENT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${T_LABELS}")
   endfunction()
 
   tangent_add_test(constraints_tests
@@ -26,6 +26,7 @@ if(TANGENT_BUILD_TESTS)
       constraints/kinematics_test.cpp
       constraints/mesh_test.cpp
       constraints/sphere_fitter_test.cpp
+      constraints/atacom_test.cpp
     LIBS tangent::constraints urdfdom::urdfdom_model orocos-kdl)
 
   # its own binary: it replaces the global operator new
@@ -33,9 +34,11 @@ if(TANGENT_BUILD_TESTS)
     SOURCES constraints/kinematics_alloc_test.cpp
     LIBS tangent::constraints)
 
-  tangent_add_test(golden_tests
-    SOURCES golden/sphere_cover_golden_test.cpp
-    LIBS tangent::constraints)
+  # minutes under ASan: labelled heavy, skipped by tools/sanitize.sh, run by the normal suite
+  tangent_add_test(heavy_tests
+    SOURCES golden/sphere_cover_golden_test.cpp constraints/sphere_fitter_heavy_test.cpp
+    LIBS tangent::constraints
+    LABELS heavy)
 
   find_package(OpenCV REQUIRED COMPONENTS core calib3d)
   tangent_add_test(calib_tests

@@ -13,5 +13,6 @@ cmake --build "$build_dir" -j "$jobs"
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export LSAN_OPTIONS=suppressions=$here/tools/lsan.supp
-# the install test builds an uninstrumented consumer; it runs in the normal suite
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -LE install
+# the install test builds an uninstrumented consumer, and the heavy sphere-cover tests take
+# minutes under ASan; both run in the normal suite
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -LE "install|heavy"

@@ -1,0 +1,167 @@
+// The fast form (§3) against the dense form of §2 (SVD pseudo-inverse, full QR null space,
+// orthogonal Procrustes) on thousands of random problems, including rows at the tolerance, more
+// touching rows than joints and singular arms.
+#include "tangent/constraints/atacom.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+namespace tangent::constraints {
+namespace {
+
+struct Dense {
+  Eigen::VectorXd u_aux, u_tangent;
+};
+
+// §2 literally: J_u = [J_k G, A], x = -J_u^+ (ψ + λ_c c), B = Procrustes basis of null(J_u).
+// Scalar = long double gives a reference more precise than either double form.
+template <class Scalar = double>
+Dense denseAtacom(const Eigen::VectorXd& k, const Eigen::MatrixXd& J, const Eigen::VectorXd& psi_z,
+                  const Eigen::VectorXd& v_max, const Eigen::VectorXd& beta, const Eigen::VectorXd& u_rfm,
+                  const AtacomParams& p) {
+  using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  const Eigen::Index m = k.size(), n = v_max.size();
+  Mat Ju = Mat::Zero(m, n + m);
+  Vec b(m);
+  Ju.leftCols(n) = (J * v_max.asDiagonal()).cast<Scalar>();
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double mu = std::max(-k[i], p.tau);
+    Ju(i, n + i) = slackDerivative(p.slack, mu, beta[i], p.tau, p.slack_velocity);
+    const double psi = p.drift_clipping ? std::max(psi_z[i], 0.0) : psi_z[i];
+    b[i] = psi + p.lambda_c * (k[i] + mu);
+  }
+  Eigen::JacobiSVD<Mat> svd(Ju, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Vec x = -svd.solve(b);
+  // null space: the last n columns of the full Q of J_u^T (J_u has full row rank because A > 0)
+  Eigen::HouseholderQR<Mat> qr(Ju.transpose());
+  const Mat Q = qr.householderQ() * Mat::Identity(n + m, n + m);
+  const Mat Z = Q.rightCols(n);
+  Eigen::JacobiSVD<Mat> procrustes(Z.topRows(n).transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Mat B = Z * (procrustes.matrixU() * procrustes.matrixV().transpose());
+  return {x.head(n).template cast<double>(), (B.topRows(n) * u_rfm.cast<Scalar>()).template cast<double>()};
+}
+
+int trials() {
+  const char* env = std::getenv("TANGENT_ATACOM_TRIALS");
+  return env ? std::max(1, std::atoi(env)) : 3000;
+}
+
+TEST(Atacom, FastFormAgreesWithTheDenseForm) {
+  std::mt19937 rng(2021);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0, worst_fast_ill = 0, worst_dense_ill = 0;
+  int ill_conditioned = 0;
+  for (int trial = 0; trial < trials(); ++trial) {
+    const int n = 2 + trial % 6;                    // 2..7 joints
+    const int m = 1 + static_cast<int>(rng() % 24);  // up to 24 rows: often more than joints
+    AtacomParams p;
+    p.slack = static_cast<SlackFunction>(trial % 3);
+    p.tau = trial % 2 ? 1e-3 : 1e-6;
+    p.slack_velocity = 1 + 10 * std::abs(u(rng));
+    p.lambda_c = 50;
+    p.drift_clipping = trial % 4 != 0;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Random(m, n);
+    if (trial % 7 == 0 && n > 2) J.col(1) = J.col(0);  // a singular arm
+    Eigen::VectorXd k(m), psi(m), beta(m);
+    for (int i = 0; i < m; ++i) {
+      switch (rng() % 4) {
+        case 0: k[i] = -0.5 * std::abs(u(rng)); break;        // inside
+        case 1: k[i] = -p.tau * (1 + 0.1 * u(rng)); break;    // at the tolerance
+        case 2: k[i] = 0.01 * std::abs(u(rng)); break;        // touching or violated
+        default: k[i] = -1e-2 * std::abs(u(rng)); break;      // near
+      }
+      psi[i] = u(rng);
+      beta[i] = 1 + 9 * std::abs(u(rng));
+    }
+    const Eigen::VectorXd v_max = Eigen::VectorXd::Constant(n, 1.0) + 2 * Eigen::VectorXd::Random(n).cwiseAbs();
+    const Eigen::VectorXd u_rfm = Eigen::VectorXd::Random(n);
+    AtacomCore core(n, m);
+    Eigen::VectorXd ua(n), ut(n);
+    core.solve(k, J, psi, v_max, beta, u_rfm, p, ua, ut);
+    const Dense d = denseAtacom(k, J, psi, v_max, beta, u_rfm, p);
+    const double err = std::max((ua - d.u_aux).norm() / (1 + d.u_aux.norm()),
+                                (ut - d.u_tangent).norm() / (1 + d.u_tangent.norm()));
+    if (core.sigmaMax() <= 1e5) {
+      worst = std::max(worst, err);
+      ASSERT_LT(err, 1e-7) << "trial " << trial << " n " << n << " m " << m;
+    } else {
+      // cond(S) > 1e5: many rows touching at τ = 1e-6. Neither double form keeps 1e-7 here; judge
+      // both against the dense form in long double
+      ++ill_conditioned;
+      const Dense ref = denseAtacom<long double>(k, J, psi, v_max, beta, u_rfm, p);
+      auto rel = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return (a - b).norm() / (1 + b.norm()); };
+      const double fast_err = std::max(rel(ua, ref.u_aux), rel(ut, ref.u_tangent));
+      const double dense_err = std::max(rel(d.u_aux, ref.u_aux), rel(d.u_tangent, ref.u_tangent));
+      worst_fast_ill = std::max(worst_fast_ill, fast_err);
+      worst_dense_ill = std::max(worst_dense_ill, dense_err);
+      ASSERT_LT(fast_err, 1e-4) << "trial " << trial;
+    }
+    ASSERT_TRUE(ua.allFinite() && ut.allFinite());
+    ASSERT_GE(core.sigmaMin(), 1 - 1e-9);  // M >= I
+  }
+  std::printf("fast vs dense: worst %.3g over the well-conditioned trials; %d trials with cond(S) > 1e5, "
+              "worst error against long double: fast %.3g, dense %.3g\n",
+              worst, ill_conditioned, worst_fast_ill, worst_dense_ill);
+  RecordProperty("worst_relative_error", std::to_string(worst));
+}
+
+TEST(Atacom, FarFromEveryBoundaryTheActionKeepsItsMeaning) {
+  // every row far inside: a = 1/τ clipped, so M ~ I and B_q ~ I
+  const int n = 7, m = 20;
+  AtacomParams p;
+  p.tau = 1e-3;
+  p.slack_velocity = 50;
+  AtacomCore core(n, m);
+  const Eigen::VectorXd k = Eigen::VectorXd::Constant(m, -0.5), psi = Eigen::VectorXd::Zero(m),
+                        beta = Eigen::VectorXd::Constant(m, 10), v = Eigen::VectorXd::Ones(n);
+  const Eigen::MatrixXd J = Eigen::MatrixXd::Random(m, n);
+  const Eigen::VectorXd u_rfm = Eigen::VectorXd::Random(n);
+  Eigen::VectorXd ua(n), ut(n);
+  core.solve(k, J, psi, v, beta, u_rfm, p, ua, ut);
+  EXPECT_LT((ut - u_rfm).norm() / u_rfm.norm(), 1e-3);
+  EXPECT_LT(ua.norm(), 1e-12);  // c = 0 and no drift: nothing to correct
+}
+
+TEST(Atacom, TouchingRowSlowsMotionIntoTheBoundaryAndViolationPushesBack) {
+  // one row k = x0 - 1 <= 0; the policy pushes +x0 and +x1
+  const int n = 2, m = 1;
+  AtacomParams p;
+  p.tau = 1e-3;
+  p.slack_velocity = 10;
+  p.lambda_c = 60;
+  AtacomCore core(n, m);
+  Eigen::MatrixXd J(1, 2);
+  J << 1, 0;
+  Eigen::VectorXd ua(2), ut(2);
+  const Eigen::VectorXd beta = Eigen::VectorXd::Constant(1, 10), v = Eigen::VectorXd::Ones(2);
+  // at the tolerance the normal speed is limited to about the slack rate a(τ)
+  core.solve(Eigen::VectorXd::Constant(1, -p.tau), J, Eigen::VectorXd::Zero(1), v, beta, Eigen::Vector2d(1, 1), p, ua, ut);
+  const double a_tau = slackDerivative(p.slack, p.tau, 10, p.tau, p.slack_velocity);
+  EXPECT_LE((ua + ut)[0], a_tau * 1.0001);
+  EXPECT_NEAR((ua + ut)[1], 1, 1e-6);  // free along the boundary
+  // far inside the same push goes through nearly unchanged
+  core.solve(Eigen::VectorXd::Constant(1, -0.5), J, Eigen::VectorXd::Zero(1), v, beta, Eigen::Vector2d(1, 1), p, ua, ut);
+  EXPECT_GT((ua + ut)[0], 0.99);
+  // violated: error correction drives back whatever the policy wants
+  core.solve(Eigen::VectorXd::Constant(1, 0.01), J, Eigen::VectorXd::Zero(1), v, beta, Eigen::Vector2d(1, 1), p, ua, ut);
+  EXPECT_LT((ua + ut)[0], 0);
+}
+
+TEST(Atacom, SaturationKeepsTheBoxAndTheDirection) {
+  Eigen::VectorXd out(3);
+  EXPECT_EQ(saturate(Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0.5, 0.2, 0), out), 0);
+  EXPECT_TRUE(out.isApprox(Eigen::Vector3d(0.6, 0.2, 0)));
+  EXPECT_EQ(saturate(Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(1.0, 2.0, 0), out), 1);
+  EXPECT_LE(out.cwiseAbs().maxCoeff(), 1 + 1e-15);
+  EXPECT_NEAR(out[0], 0.5 + 0.5 * 1.0, 1e-15);  // s = 0.5 from the second joint
+  EXPECT_EQ(saturate(Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, 1, 0), out), 2);
+  EXPECT_NEAR(out.cwiseAbs().maxCoeff(), 1, 1e-15);
+  EXPECT_NEAR(out[1] / out[0], 0.5, 1e-15);
+}
+
+}  // namespace
+}  // namespace tangent::constraints
