@@ -75,9 +75,6 @@ struct Target {
   std::vector<std::string> links;
 };
 
-// readable test names in failures instead of gtest's byte dump
-void PrintTo(const Target& t, std::ostream* os) { *os << t.label; }
-
 std::vector<Target> targets() {
   return {{"fr3", shared("robots/fr3/resources/fr3/fr3.urdf"),
            {{"franka_description", shared("robots/fr3/resources/fr3")}}, "fr3_hand_tcp",
