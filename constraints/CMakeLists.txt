@@ -13,5 +13,7 @@ tangent_add_library(constraints
     src/mesh.cpp
     src/sphere_fitter.cpp
     src/atacom.cpp
+    src/rows.cpp
+    src/atacom_filter.cpp
   PUBLIC Eigen3::Eigen yaml-cpp
   PRIVATE urdfdom::urdfdom_model assimp::assimp Threads::Threads)

@@ -27,6 +27,8 @@ if(TANGENT_BUILD_TESTS)
       constraints/mesh_test.cpp
       constraints/sphere_fitter_test.cpp
       constraints/atacom_test.cpp
+      constraints/rows_test.cpp
+      constraints/atacom_filter_test.cpp
     LIBS tangent::constraints urdfdom::urdfdom_model orocos-kdl)
 
   # its own binary: it replaces the global operator new

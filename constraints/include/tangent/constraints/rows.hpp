@@ -1,0 +1,95 @@
+#pragma once
+// The m constraint rows k(q) <= 0 for one robot and one constraint set (atacom.md §4), with
+// analytic Jacobians J_k = dk/dq and the obstacle drift ψ_z = dk/dt. Built once; evaluate()
+// allocates nothing.
+
+#include <Eigen/Core>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tangent/constraints/constraint_set.hpp"
+#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/constraints/kinematics.hpp"
+#include "tangent/constraints/sphere_cover.hpp"
+
+namespace tangent::constraints {
+
+enum class RowType { kJointLimit, kWorkspace, kPlane, kBox, kSelfCollision, kLinkPoint };
+const char* toString(RowType type);
+
+// What a row is about, so a status can name what is touching.
+struct RowInfo {
+  RowType type = RowType::kJointLimit;
+  int joint = -1;         // joint limit rows
+  int link = -1;          // sphere / point rows (index into RobotModel::links())
+  int sphere = -1;        // index into the link's spheres
+  int other_link = -1;    // self-collision
+  int other_sphere = -1;
+  std::string object;     // plane / box name, "workspace -x", link-point row name
+};
+
+// A point fixed on a link kept on one side of an axis-aligned bound in the base frame
+// (the air hockey set: end-effector height, x_low, y bounds, wrist and elbow height).
+struct LinkPointRow {
+  std::string name;
+  std::string link;
+  Eigen::Vector3d point_link_m = Eigen::Vector3d::Zero();
+  int axis = 2;            // 0 x, 1 y, 2 z
+  double bound_m = 0;
+  bool upper = false;      // true: x_axis <= bound; false: x_axis >= bound
+};
+
+struct RowSetOptions {
+  double joint_margin_rad = 0;                    // shrinks every joint range on both sides
+  std::vector<std::string> scene_links;           // empty: every link a joint moves
+  std::vector<std::pair<std::string, std::string>> self_collision_pairs;  // link pairs
+  double self_collision_margin_m = 0;
+  std::vector<LinkPointRow> link_points;
+};
+
+class RowSet {
+ public:
+  static Result<RowSet> build(const RobotModel& model, const SphereCover& cover, const ConstraintSet& scene,
+                              const RowSetOptions& options);
+
+  int rows() const { return static_cast<int>(info_.size()); }
+  int dof() const { return kin_.dof(); }
+  const std::vector<RowInfo>& info() const { return info_; }
+  RowType type(int row) const { return info_[static_cast<std::size_t>(row)].type; }
+
+  // k (m), J_k_q (m x n), psi_z (m) at joint positions q
+  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> k,
+                Eigen::Ref<Eigen::MatrixXd> J_k_q, Eigen::Ref<Eigen::VectorXd> psi_z);
+
+ private:
+  struct RobotSphere {
+    int link;
+    Eigen::Vector3d center_link_m;
+    double radius_m;
+  };
+  struct JointRow { int q; double mid, half; };
+  RowSet(const RobotModel& model) : kin_(model) {}
+
+  Kinematics kin_;
+  std::vector<RobotSphere> spheres_;       // every sphere any row uses
+  std::vector<int> scene_spheres_;         // indices into spheres_
+  std::vector<JointRow> joint_rows_;
+  ConstraintSet scene_;
+  std::vector<std::pair<int, int>> self_pairs_;  // sphere indices
+  double self_margin_m_ = 0;
+  std::vector<LinkPointRow> points_;
+  std::vector<int> point_links_;
+  std::vector<RowInfo> info_;
+  // per-step buffers
+  std::vector<Eigen::Vector3d> x_;                              // sphere centres in base
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> J_x_;  // their Jacobians
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J_point_;
+};
+
+// Signed distance from x to the surface of an oriented box (negative inside) and its gradient.
+double boxSignedDistance(const Eigen::Vector3d& x, const Eigen::Vector3d& center, const Eigen::Matrix3d& R_base_box,
+                         const Eigen::Vector3d& size, Eigen::Vector3d* gradient);
+
+}  // namespace tangent::constraints

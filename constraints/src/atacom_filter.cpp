@@ -1,0 +1,129 @@
+#include "tangent/constraints/atacom_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tangent::constraints {
+
+const char* toString(FilterStatus status) {
+  switch (status) {
+    case FilterStatus::kOk: return "ok";
+    case FilterStatus::kScaled: return "scaled";
+    case FilterStatus::kInfeasible: return "infeasible";
+    case FilterStatus::kInvalid: return "invalid";
+    case FilterStatus::kStale: return "stale";
+  }
+  return "?";
+}
+
+AtacomFilter::AtacomFilter(RowSet rows, FilterConfig config)
+    : rows_(std::move(rows)), config_(std::move(config)), core_(rows_.dof(), rows_.rows()) {
+  const int n = rows_.dof(), m = rows_.rows();
+  if (config_.v_max.size() != n) config_.v_max = Eigen::VectorXd::Ones(n);
+  if (config_.a_max.size() != n) config_.a_max = Eigen::VectorXd::Constant(n, 10.0);
+  k_.setZero(m);
+  psi_.setZero(m);
+  beta_.resize(m);
+  for (int i = 0; i < m; ++i) {
+    switch (rows_.type(i)) {
+      case RowType::kJointLimit: beta_[i] = config_.beta_joint; break;
+      case RowType::kSelfCollision: beta_[i] = config_.beta_self; break;
+      case RowType::kLinkPoint: beta_[i] = config_.beta_point; break;
+      default: beta_[i] = config_.beta_scene; break;
+    }
+  }
+  J_.setZero(m, n);
+  u_rfm_.setZero(n);
+  u_aux_.setZero(n);
+  u_tan_.setZero(n);
+  u_.setZero(n);
+  dq_.setZero(n);
+  Jdq_.setZero(m);
+  previous_.setZero(n);
+}
+
+FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq_policy,
+                              double now, double action_time, double state_time, Eigen::Ref<Eigen::VectorXd> dq_safe) {
+  FilterStep out;
+  const int n = rows_.dof(), m = rows_.rows();
+  // NaN/Inf anywhere in the inputs: zero velocity, never propagate (atacom.md §7)
+  if (q.size() != n || dq_policy.size() != n || dq_safe.size() != n || !q.allFinite() || !dq_policy.allFinite() ||
+      !std::isfinite(now) || !std::isfinite(action_time) || !std::isfinite(state_time)) {
+    if (dq_safe.size() == n) dq_safe.setZero();
+    previous_.setZero();
+    out.status = FilterStatus::kInvalid;
+    out.scale = 0;
+    return out;
+  }
+  // stale input: the action becomes a brake ramp toward zero within the deceleration limit, and
+  // still goes through the filter so the constraints keep holding while stopping
+  const bool stale = now - action_time > config_.stale_after_s || now - state_time > config_.stale_after_s;
+  if (stale) {
+    for (int j = 0; j < n; ++j) {
+      const double step = config_.a_max[j] * config_.dt_s;
+      dq_[j] = previous_[j] > 0 ? std::max(0.0, previous_[j] - step) : std::min(0.0, previous_[j] + step);
+    }
+    u_rfm_ = dq_.cwiseQuotient(config_.v_max);
+  } else {
+    u_rfm_ = dq_policy.cwiseQuotient(config_.v_max);
+  }
+  rows_.evaluate(q, k_, J_, psi_);
+  if (!k_.allFinite() || !J_.allFinite() || !psi_.allFinite()) {
+    dq_safe.setZero();
+    previous_.setZero();
+    out.status = FilterStatus::kInvalid;
+    out.scale = 0;
+    return out;
+  }
+  Eigen::Index arg = 0;
+  out.k_max = m ? k_.maxCoeff(&arg) : -std::numeric_limits<double>::infinity();
+  out.k_max_row = m ? static_cast<int>(arg) : -1;
+  out.touching = static_cast<int>((k_.array() > -config_.atacom.tau).count());
+
+  core_.solve(k_, J_, psi_, config_.v_max, beta_, u_rfm_, config_.atacom, u_aux_, u_tan_);
+  const int saturated = saturate(u_aux_, u_tan_, u_);
+  dq_ = u_.cwiseProduct(config_.v_max);
+  if (stale) {
+    // the filter may bend the ramp slightly (B_q is close to, not exactly, I); keep it within the
+    // deceleration limit. Only the guard below may still stop harder, for safety.
+    for (int j = 0; j < n; ++j) {
+      const double step = config_.a_max[j] * config_.dt_s;
+      dq_[j] = std::clamp(dq_[j], previous_[j] - step, previous_[j] + step);
+    }
+  }
+
+  // discrete-time guard: the largest s in [0, 1] with k + dt (s J q̇ + ψ) <= max(k, (1 - γ) k)
+  double s = 1;
+  if (config_.guard_gamma > 0 && m) {
+    Jdq_.noalias() = J_ * dq_;
+    const double dt = config_.dt_s;
+    for (int i = 0; i < m; ++i) {
+      if (!(Jdq_[i] > 0)) continue;
+      const double bound = k_[i] < 0 ? (1 - config_.guard_gamma) * k_[i] : k_[i];
+      const double room = bound - k_[i] - dt * std::max(psi_[i], 0.0);
+      s = std::min(s, std::max(0.0, room / (dt * Jdq_[i])));
+    }
+    dq_ *= s;
+  }
+  if (!dq_.allFinite()) {  // cannot happen with finite inputs; kept as the last line of defence
+    dq_safe.setZero();
+    previous_.setZero();
+    out.status = FilterStatus::kInvalid;
+    out.scale = 0;
+    return out;
+  }
+  dq_safe = dq_;
+  previous_ = dq_;
+  out.scale = s;
+  if (stale) {
+    out.status = FilterStatus::kStale;
+  } else if (out.k_max > config_.atacom.tau) {
+    out.status = FilterStatus::kInfeasible;  // in violation: the output is the error correction
+  } else if (saturated || s < 1) {
+    out.status = FilterStatus::kScaled;
+  }
+  return out;
+}
+
+}  // namespace tangent::constraints
