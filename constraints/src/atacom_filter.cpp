@@ -93,16 +93,28 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
     }
   }
 
-  // discrete-time guard: the largest s in [0, 1] with k + dt (s J q̇ + ψ) <= max(k, (1 - γ) k)
+  // discrete-time guard (atacom.md §8): the largest s in [0, 1] such that every row, predicted
+  // to second order, keeps k + dt (s J q̇ + ψ) + ½ L (s dt |q̇|)^2 <= max(k, (1 - γ) k), with L the
+  // curvature bound of the rows. The linear part alone overshoots by the curvature term once per
+  // approach (seen: 1.1e-3 at 50 Hz on the iiwa14).
   double s = 1;
   if (config_.guard_gamma > 0 && m) {
     Jdq_.noalias() = J_ * dq_;
     const double dt = config_.dt_s;
+    const double a = 0.5 * config_.guard_curvature * dt * dt * dq_.squaredNorm();
     for (int i = 0; i < m; ++i) {
-      if (!(Jdq_[i] > 0)) continue;
+      const double b = dt * Jdq_[i];
+      if (!(b > 0) && a == 0) continue;
       const double bound = k_[i] < 0 ? (1 - config_.guard_gamma) * k_[i] : k_[i];
       const double room = bound - k_[i] - dt * std::max(psi_[i], 0.0);
-      s = std::min(s, std::max(0.0, room / (dt * Jdq_[i])));
+      if (a * s * s + b * s <= room) continue;  // already fine at the current scale
+      if (room <= 0) {
+        s = 0;
+        break;
+      }
+      // positive root of a s^2 + b s - room = 0
+      const double root = a > 0 ? (-b + std::sqrt(b * b + 4 * a * room)) / (2 * a) : room / b;
+      s = std::min(s, std::max(0.0, root));
     }
     dq_ *= s;
   }

@@ -7,6 +7,7 @@
 #include <new>
 #include <random>
 
+#include "../common/scenarios.hpp"
 #include "tangent/constraints/kinematics.hpp"
 
 namespace {
@@ -57,6 +58,34 @@ TEST(KinematicsAllocations, UpdateAndJacobiansAllocateNothing) {
   const long during = g_allocations.load() - before;
   EXPECT_EQ(during, 0) << "allocations in 10,000 steps";
   EXPECT_TRUE(std::isfinite(checksum));
+}
+
+TEST(FilterAllocations, TenThousandStepsAllocateNothing) {
+  using namespace tangent::testing;
+  Robot robot = loadBundled("fr3");
+  std::mt19937 rng(2);
+  const ConstraintSet scene = tableWithBoxes(rng, 4);
+  RowSetOptions options;
+  options.scene_links = *robot.config.scene_links;
+  options.self_collision_pairs = {{"fr3_link1", "fr3_link5"}, {"fr3_link2", "fr3_hand"}};
+  AtacomFilter filter(RowSet::build(robot.model, robot.cover, scene, options).value(), pickPreset(robot.model));
+  const int n = filter.dof();
+  Eigen::VectorXd q(n), a(n), dq(n);
+  q << 0, -0.5, 0, -2.0, 0, 1.8, 0.7;
+  a.setConstant(0.3);
+  long statuses = 0;
+  const long before = g_allocations.load();
+  for (int step = 0; step < 10000; ++step) {
+    a[step % n] = -a[step % n];
+    // fresh, then stale, then NaN inputs: every branch of step()
+    const double t = step * filter.config().dt_s;
+    const auto r = step % 1000 == 999 ? filter.step(q, a * std::nan(""), dq)
+                                      : filter.step(q, a, t, step % 500 < 450 ? t : 0.0, t, dq);
+    statuses += static_cast<int>(r.status);
+    q += filter.config().dt_s * dq;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in 10,000 filter steps (" << filter.rows() << " rows)";
+  EXPECT_GT(statuses, 0);
 }
 
 }  // namespace

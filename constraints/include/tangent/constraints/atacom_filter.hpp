@@ -22,6 +22,8 @@ struct FilterConfig {
   // discrete-time guard (atacom.md §8): every linearised row keeps
   // k + dt (J q̇ + ψ) <= max(k, (1 - γ) k); 0 switches it off
   double guard_gamma = 0.5;
+  // bound on |d^2 k / dq^2| of every row (m/rad^2 for sphere rows: about the arm's reach)
+  double guard_curvature = 2.0;
   double stale_after_s = 0.1;           // older policy action or robot state: brake and say stale
   Eigen::VectorXd a_max;                // braking deceleration per joint, rad/s^2 (default 10)
 };
