@@ -15,5 +15,6 @@ tangent_add_library(constraints
     src/atacom.cpp
     src/rows.cpp
     src/atacom_filter.cpp
+    src/filter_config.cpp
   PUBLIC Eigen3::Eigen yaml-cpp
   PRIVATE urdfdom::urdfdom_model assimp::assimp Threads::Threads)

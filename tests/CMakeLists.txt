@@ -122,6 +122,40 @@ if(TANGENT_BUILD_TESTS)
     "'${TANGENT_BIN}' spheres '${FR3_SHARED}/fr3.urdf' --package franka_description=${FR3_SHARED} --tip-link fr3_hand_tcp --links fr3_link1 -o '${CMAKE_CURRENT_BINARY_DIR}/v.yaml' --view x.obj 2>&1; test $? -eq 1")
   set_tests_properties(cli.spheres_bad_view PROPERTIES PASS_REGULAR_EXPRESSION "tangent: error: .*--view")
 
+  # filter replay: the README's two examples, filtered safe and unfiltered violating
+  set(FR3_REPLAY --robot ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml
+    --constraints ${PROJECT_SOURCE_DIR}/data/replay/fr3_tabletop.yaml --config ${PROJECT_SOURCE_DIR}/data/filters/pick_fr3.yaml
+    --q0 "0,-0.785,0,-2.356,0,1.571,0.785")
+  set(IIWA_REPLAY --robot ${PROJECT_SOURCE_DIR}/data/robots/iiwa14/iiwa14.yaml
+    --constraints ${PROJECT_SOURCE_DIR}/data/replay/air_hockey.yaml --config ${PROJECT_SOURCE_DIR}/data/filters/air_hockey_iiwa14.yaml
+    --q0 "0.3291,1.416,0.5264,-0.5442,-0.7982,0.6595,-0.2795" --actions ${PROJECT_SOURCE_DIR}/data/replay/iiwa14_strikes.csv)
+  add_test(NAME cli.replay_fr3 COMMAND ${TANGENT_BIN} filter replay ${FR3_REPLAY}
+    --actions ${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv -o ${CMAKE_CURRENT_BINARY_DIR}/replay_fr3.csv)
+  set_tests_properties(cli.replay_fr3 PROPERTIES PASS_REGULAR_EXPRESSION "steps: 357.*violating steps \\(k > 0\\): 0\n")
+  add_test(NAME cli.replay_fr3_unsafe COMMAND ${TANGENT_BIN} filter replay ${FR3_REPLAY} --unsafe
+    --actions ${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv -o ${CMAKE_CURRENT_BINARY_DIR}/replay_fr3_unsafe.csv)
+  set_tests_properties(cli.replay_fr3_unsafe PROPERTIES PASS_REGULAR_EXPRESSION "violating steps \\(k > 0\\): [1-9]")
+  add_test(NAME cli.replay_iiwa14 COMMAND ${TANGENT_BIN} filter replay ${IIWA_REPLAY} -o ${CMAKE_CURRENT_BINARY_DIR}/replay_iiwa.csv)
+  set_tests_properties(cli.replay_iiwa14 PROPERTIES PASS_REGULAR_EXPRESSION "violating steps \\(k > 0\\): 0\n")
+  add_test(NAME cli.replay_iiwa14_1kHz COMMAND ${TANGENT_BIN} filter replay ${IIWA_REPLAY} --rate 1000 -o ${CMAKE_CURRENT_BINARY_DIR}/replay_iiwa_1k.csv)
+  set_tests_properties(cli.replay_iiwa14_1kHz PROPERTIES PASS_REGULAR_EXPRESSION "at 1000 Hz.*violating steps \\(k > 0\\): 0\n")
+  add_test(NAME cli.replay_iiwa14_unsafe COMMAND ${TANGENT_BIN} filter replay ${IIWA_REPLAY} --unsafe -o ${CMAKE_CURRENT_BINARY_DIR}/replay_iiwa_unsafe.csv)
+  set_tests_properties(cli.replay_iiwa14_unsafe PROPERTIES PASS_REGULAR_EXPRESSION "violating steps \\(k > 0\\): [1-9]")
+  string(REPLACE ";" " " FR3_REPLAY_SH "${FR3_REPLAY}")
+  foreach(bad columns:3:expected\ 8\ columns number:3:column\ 4 nan:3:not\ finite unsorted:4:is\ not\ after header:1:header\ has\ 2)
+    string(REPLACE ":" ";" parts "${bad}")
+    list(GET parts 0 name)
+    list(GET parts 1 line)
+    list(GET parts 2 reason)
+    add_test(NAME cli.replay_bad_${name} COMMAND sh -c
+      "'${TANGENT_BIN}' filter replay ${FR3_REPLAY_SH} --actions '${CMAKE_CURRENT_SOURCE_DIR}/tools/testdata/bad_${name}.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.out' 2>&1; test $? -eq 1 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.out'")
+    set_tests_properties(cli.replay_bad_${name} PROPERTIES PASS_REGULAR_EXPRESSION "tangent: error: .*bad_${name}.csv:${line}:0: .*${reason}")
+  endforeach()
+  add_test(NAME cli.validate_filter_presets COMMAND ${TANGENT_BIN} validate ${PROJECT_SOURCE_DIR}/data/filters/pick_fr3.yaml
+    ${PROJECT_SOURCE_DIR}/data/filters/air_hockey_iiwa14.yaml ${PROJECT_SOURCE_DIR}/data/replay/fr3_tabletop.yaml
+    ${PROJECT_SOURCE_DIR}/data/replay/air_hockey.yaml)
+  set_tests_properties(cli.validate_filter_presets PROPERTIES PASS_REGULAR_EXPRESSION "^ok")
+
   # the installed package builds a consumer with find_package(tangent)
   add_test(NAME install.consumer COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}

@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 
 # the command implementations, linked by the binary and by the CLI tests
-add_library(tangent_cli STATIC tangent/validate.cpp tangent/robot_cmd.cpp tangent/spheres_cmd.cpp)
+add_library(tangent_cli STATIC tangent/validate.cpp tangent/robot_cmd.cpp tangent/spheres_cmd.cpp tangent/filter_cmd.cpp)
 target_include_directories(tangent_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tangent)
 target_link_libraries(tangent_cli PUBLIC tangent_perception tangent_constraints tangent_calib
   PRIVATE assimp::assimp tangent_warnings)

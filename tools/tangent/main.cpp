@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include "filter_cmd.hpp"
 #include "robot_cmd.hpp"
 #include "spheres_cmd.hpp"
 #include "validate.hpp"
@@ -104,6 +105,26 @@ int main(int argc, char** argv) {
     const auto r = load();
     auto written = tangent::tools::simplifyRobot(r.model, simplify_dir, std::cout);
     if (!written) fail(written.errors().front().str());
+  });
+
+  // filter replay
+  auto* filter = app.add_subcommand("filter", "The ATACOM safety filter");
+  filter->require_subcommand(1);
+  auto* replay = filter->add_subcommand("replay", "Run the filter over a CSV of policy actions, integrating q <- q + dq dt");
+  tangent::tools::ReplayOptions replay_options;
+  replay->add_option("--robot", replay_options.robot, "robot config with a sphere cover")->required();
+  replay->add_option("--constraints", replay_options.constraints, "constraint set YAML")->required();
+  replay->add_option("--config", replay_options.config, "filter config (tangent/filter YAML); default: built-in");
+  replay->add_option("--q0", replay_options.q0, "initial joint positions \"q1,...,qn\"")->required();
+  replay->add_option("--actions", replay_options.actions, "CSV: t,a_0..a_{n-1} (rad/s) or t,vx,vy (m/s)")->required();
+  replay->add_option("--rate", replay_options.rate_hz, "control rate (Hz); default: the config's")->check(CLI::Range(1.0, 20000.0));
+  replay->add_option("--policy-rate", replay_options.policy_rate_hz, "space the CSV rows at this rate instead of their t")
+      ->check(CLI::Range(0.1, 20000.0));
+  replay->add_flag("--unsafe", replay_options.unsafe, "run the same actions without the filter, for comparison");
+  replay->add_option("-o,--output", replay_options.output, "output CSV")->required();
+  replay->callback([&] {
+    const int rc = tangent::tools::replay(replay_options, std::cout, std::cerr);
+    if (rc) throw CLI::RuntimeError(rc);
   });
 
   // spheres

@@ -4,6 +4,7 @@
 
 #include "tangent/calib/camera_io.hpp"
 #include "tangent/constraints.hpp"
+#include "tangent/constraints/filter_config.hpp"
 #include "tangent/constraints/detail/yaml_reader.hpp"
 #include "tangent/perception/scene_description.hpp"
 
@@ -59,7 +60,7 @@ Diagnostics validateFile(const std::string& path_in, std::string* kind) {
     if (format.empty() && !intrinsics_like) {
       return {{path, 1, 1, "format",
                "missing or not a string (expected one of tangent/scene, tangent/constraints, "
-               "tangent/spheres, tangent/robot, tangent/camera)"}};
+               "tangent/spheres, tangent/robot, tangent/filter, tangent/camera)"}};
     }
   }
   *kind = intrinsics_like ? "intrinsics" : format;
@@ -84,6 +85,9 @@ Diagnostics validateFile(const std::string& path_in, std::string* kind) {
       d.column = d.line ? 1 : 0;
     }
     return missing;
+  } else if (format == constraints::kFilterFormat) {
+    auto r = constraints::parseFilterFile(*text, path);
+    if (!r) return r.errors();
   } else if (format == perception::kSceneFormat) {
     auto r = perception::parseSceneDescription(*text, path);
     if (!r) return r.errors();
@@ -95,7 +99,7 @@ Diagnostics validateFile(const std::string& path_in, std::string* kind) {
     return {{path, lineOf(*text, "format"), 1, "format",
              "unknown format '" + format +
                  "' (expected one of tangent/scene, tangent/constraints, tangent/spheres, "
-                 "tangent/robot, tangent/camera)"}};
+                 "tangent/robot, tangent/filter, tangent/camera)"}};
   }
   return {};
 }
