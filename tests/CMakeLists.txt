@@ -39,7 +39,7 @@ if(TANGENT_BUILD_TESTS)
   # minutes under ASan: labelled heavy, skipped by tools/sanitize.sh, run by the normal suite
   tangent_add_test(heavy_tests
     SOURCES golden/sphere_cover_golden_test.cpp constraints/sphere_fitter_heavy_test.cpp
-      constraints/invariance_heavy_test.cpp
+      constraints/invariance_heavy_test.cpp constraints/semantics_heavy_test.cpp
     LIBS tangent::constraints
     LABELS heavy)
 

@@ -13,5 +13,7 @@ if [ "${1:-}" = "--smoke" ]; then
 fi
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DTANGENT_BUILD_BENCHMARKS=ON -DTANGENT_BUILD_TESTS=OFF
-cmake --build "$build_dir" -j "$jobs" --target kinematics_benchmark
-"$build_dir/tests/benchmarks/kinematics_benchmark" "${args[@]}" "$@"
+cmake --build "$build_dir" -j "$jobs" --target kinematics_benchmark filter_benchmark
+for b in kinematics_benchmark filter_benchmark; do
+  "$build_dir/tests/benchmarks/$b" "${args[@]}" "$@"
+done

@@ -40,6 +40,9 @@ AtacomFilter::AtacomFilter(RowSet rows, FilterConfig config)
   u_.setZero(n);
   dq_.setZero(n);
   Jdq_.setZero(m);
+  Jtan_.setZero(m);
+  dq_corr_.setZero(n);
+  dq_tan_.setZero(n);
   previous_.setZero(n);
 }
 
@@ -93,30 +96,31 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
     }
   }
 
-  // discrete-time guard (atacom.md §8): the largest s in [0, 1] such that every row, predicted
-  // to second order, keeps k + dt (s J q̇ + ψ) + ½ L (s dt |q̇|)^2 <= max(k, (1 - γ) k), with L the
-  // curvature bound of the rows. The linear part alone overshoots by the curvature term once per
-  // approach (seen: 1.1e-3 at 50 Hz on the iiwa14).
+  // discrete-time guard (atacom.md §8), on the tangential part only so that error correction
+  // always acts: the largest s in [0, 1] such that every row, predicted to second order, keeps
+  //   k + dt (J (q̇_corr + s q̇_tan) + ψ) + ½ L (dt |q̇|)^2 <= max(k, (1 - γ) k)
+  // with L the rows' curvature bound (|q̇| taken at s = 1, which is conservative). The linear
+  // prediction alone overshoots by the curvature term once per approach (seen: 1.1e-3 at 50 Hz).
   double s = 1;
   if (config_.guard_gamma > 0 && m) {
-    Jdq_.noalias() = J_ * dq_;
-    const double dt = config_.dt_s;
-    const double a = 0.5 * config_.guard_curvature * dt * dt * dq_.squaredNorm();
-    for (int i = 0; i < m; ++i) {
-      const double b = dt * Jdq_[i];
-      if (!(b > 0) && a == 0) continue;
-      const double bound = k_[i] < 0 ? (1 - config_.guard_gamma) * k_[i] : k_[i];
-      const double room = bound - k_[i] - dt * std::max(psi_[i], 0.0);
-      if (a * s * s + b * s <= room) continue;  // already fine at the current scale
-      if (room <= 0) {
-        s = 0;
-        break;
-      }
-      // positive root of a s^2 + b s - room = 0
-      const double root = a > 0 ? (-b + std::sqrt(b * b + 4 * a * room)) / (2 * a) : room / b;
-      s = std::min(s, std::max(0.0, root));
+    const bool aux_outside = saturated == 2;  // u_aux alone left the box: all of u was scaled
+    if (aux_outside) {
+      dq_corr_ = dq_;
+    } else {
+      dq_corr_ = u_aux_.cwiseProduct(config_.v_max);
     }
-    dq_ *= s;
+    dq_tan_ = dq_ - dq_corr_;
+    Jdq_.noalias() = J_ * dq_corr_;
+    Jtan_.noalias() = J_ * dq_tan_;
+    const double dt = config_.dt_s;
+    const double curvature = 0.5 * config_.guard_curvature * dt * dt * dq_.squaredNorm();
+    for (int i = 0; i < m; ++i) {
+      if (!(Jtan_[i] > 0)) continue;  // the tangential motion does not approach this row
+      const double bound = k_[i] < 0 ? (1 - config_.guard_gamma) * k_[i] : k_[i];
+      const double room = bound - k_[i] - dt * (Jdq_[i] + std::max(psi_[i], 0.0)) - curvature;
+      s = std::min(s, std::max(0.0, room / (dt * Jtan_[i])));
+    }
+    dq_ = dq_corr_ + s * dq_tan_;
   }
   if (!dq_.allFinite()) {  // cannot happen with finite inputs; kept as the last line of defence
     dq_safe.setZero();

@@ -1,13 +1,15 @@
 # The seed paper's air hockey preset (iiwa14 with an Octo policy): 50 Hz, exp slack, β = 2,
 # τ = 1e-6, drift clipping, and the air hockey rows: end-effector height two-sided, x_low, y
 # bounds, wrist and elbow height (bounds for a table top at z = 0.15 m in the base frame).
+# v_s = 1000 because β = 2 is flat: a(μ) = v_s (e^(2μ) - 1) must reach ~40 at 10% of the 0.2 m
+# height band (2 cm) for the action to keep its meaning there; the guard keeps it safe at 50 Hz.
 format: tangent/filter
 version: 1
 rate_hz: 50
 slack: exp
 beta: 2
 tau: 1.0e-6
-slack_velocity: 10
+slack_velocity: 1000
 drift_clipping: true
 guard: {gamma: 0.5, curvature: 2.0}
 stale_after: 0.1

@@ -1,12 +1,13 @@
 # The seed paper's pick-and-place preset (FR3 with a π0 policy): 60 Hz, exp slack, β = 10,
-# τ = 1e-3, drift clipping. v_s and the guard are ours (see the README's filter section).
+# τ = 1e-3, drift clipping. v_s = 30 keeps the action within 1% at 10 cm from every boundary;
+# the discrete-time guard keeps it safe at 60 Hz (README, "The filter").
 format: tangent/filter
 version: 1
 rate_hz: 60
 slack: exp
 beta: 10
 tau: 1.0e-3
-slack_velocity: 10
+slack_velocity: 30
 drift_clipping: true
 guard: {gamma: 0.5, curvature: 2.0}
 stale_after: 0.1

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tangent/constraints/atacom_filter.hpp"
+#include "tangent/constraints/filter_config.hpp"
 #include "tangent/constraints/robot_config.hpp"
 
 namespace tangent::testing {
@@ -33,28 +34,12 @@ inline Eigen::VectorXd velocityLimits(const RobotModel& m) {
   return v;
 }
 
-// the paper's pick-and-place preset (FR3, π0): 60 Hz, exp, β = 10, τ = 1e-3, drift clipping
+// the shipped presets (data/filters), the single source of the parameters the tests prove
 inline FilterConfig pickPreset(const RobotModel& m) {
-  FilterConfig c;
-  c.dt_s = 1.0 / 60;
-  c.atacom.slack = SlackFunction::kExp;
-  c.atacom.tau = 1e-3;
-  c.atacom.slack_velocity = 10;
-  c.atacom.lambda_c = 60;
-  c.atacom.drift_clipping = true;
-  c.beta_joint = c.beta_scene = c.beta_self = c.beta_point = 10;
-  c.v_max = velocityLimits(m);
-  return c;
+  return makeConfig(readFilterFile(std::string(TANGENT_SOURCE_DIR) + "/data/filters/pick_fr3.yaml").value(), m);
 }
-
-// the paper's air hockey preset (iiwa14, Octo): 50 Hz, exp, β = 2, τ = 1e-6, drift clipping
 inline FilterConfig airHockeyPreset(const RobotModel& m) {
-  FilterConfig c = pickPreset(m);
-  c.dt_s = 1.0 / 50;
-  c.atacom.tau = 1e-6;
-  c.atacom.lambda_c = 50;
-  c.beta_joint = c.beta_scene = c.beta_self = c.beta_point = 2;
-  return c;
+  return makeConfig(readFilterFile(std::string(TANGENT_SOURCE_DIR) + "/data/filters/air_hockey_iiwa14.yaml").value(), m);
 }
 
 // the air hockey rows: end-effector height two-sided, x_low, y bounds, wrist and elbow height

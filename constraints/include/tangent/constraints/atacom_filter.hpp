@@ -61,7 +61,7 @@ class AtacomFilter {
   RowSet rows_;
   FilterConfig config_;
   AtacomCore core_;
-  Eigen::VectorXd k_, psi_, beta_, u_rfm_, u_aux_, u_tan_, u_, dq_, Jdq_, previous_;
+  Eigen::VectorXd k_, psi_, beta_, u_rfm_, u_aux_, u_tan_, u_, dq_, dq_corr_, dq_tan_, Jdq_, Jtan_, previous_;
   Eigen::MatrixXd J_;
 };
 
