@@ -142,6 +142,22 @@ TEST(Kinematics, PointJacobiansOfEveryLinkMatchFiniteDifferences) {
   }
 }
 
+TEST(Kinematics, FixedSizeBuffersWhenTheJointCountIsKnown) {
+  // callers that know n = 7 use fixed-size 3x7 Jacobians (no heap, vectorised); same numbers
+  const auto model = RobotModel::loadUrdf(robots()[1].urdf, "base", "iiwa_link_ee");
+  ASSERT_TRUE(model.ok());
+  Kinematics kin(*model);
+  Eigen::Matrix<double, 7, 1> q;
+  q << 0.1, -0.4, 0.3, -1.2, 0.5, 0.9, -0.2;
+  kin.update(q);
+  Eigen::Matrix<double, 3, 7> J_fixed;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J_dynamic(3, 7);
+  const Eigen::Vector3d p(0.01, 0.02, 0.05);
+  kin.pointJacobian(model->tipLink(), p, J_fixed);
+  kin.pointJacobian(model->tipLink(), p, J_dynamic);
+  EXPECT_EQ(J_fixed, J_dynamic);
+}
+
 TEST(Kinematics, FingersRideOnHeldJoints) {
   const auto model = RobotModel::loadUrdf(robots()[0].urdf, "base", "fr3_hand_tcp", {},
                                           {{"fr3_finger_joint1", 0.03}, {"fr3_finger_joint2", 0.03}});

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../common/paths.hpp"
+
 #include <fstream>
 
 namespace tangent::constraints {
@@ -10,13 +12,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string shared(const std::string& rel) { return std::string(TANGENT_SOURCE_DIR) + "/../shared/" + rel; }
+using tangent::testing::shared;
 
-std::string write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
-  std::ofstream(path) << text;
-  return path;
-}
+std::string write(const std::string& name, const std::string& text) { return tangent::testing::writeTemp(name, text); }
 
 TEST(Mesh, ReadsStlAndObjFromTheRealRobots) {
   const auto stl = loadMesh(shared("robots/fr3/resources/fr3/meshes/robot_arms/fr3/collision/link0.stl"));
