@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <set>
+#include <sstream>
 
 #include "tangent/constraints/detail/yaml_reader.hpp"
 
@@ -36,12 +37,39 @@ struct XmlIndex {
   std::map<std::string, std::string> parent_link;   // child link -> parent link
   std::string loop;  // "link 'x' has two parent joints 'a' and 'b'" when the tree is broken
   int loop_line = 0;
+  std::string bad_origin;  // the first non-finite origin, naming its element
+  int bad_origin_line = 0;
 };
+
+// every number of an origin's xyz / rpy (joint origins, visual and collision origins) must be
+// finite; urdfdom would refuse "nan" without saying where
+void checkOrigins(const TiXmlElement* e, const std::string& owner, XmlIndex* index) {
+  for (const TiXmlElement* c = e->FirstChildElement(); c && index->bad_origin.empty(); c = c->NextSiblingElement()) {
+    if (std::string(c->Value()) == "origin") {
+      for (const char* attr : {"xyz", "rpy"}) {
+        const char* text = c->Attribute(attr);
+        if (!text) continue;
+        std::istringstream in(text);
+        std::string token;
+        while (in >> token) {
+          const double v = std::strtod(token.c_str(), nullptr);
+          if (!std::isfinite(v)) {
+            index->bad_origin = owner + ": origin " + attr + " has a non-finite value '" + token + "'";
+            index->bad_origin_line = c->Row();
+            return;
+          }
+        }
+      }
+    }
+    checkOrigins(c, owner, index);
+  }
+}
 
 void indexXml(const TiXmlElement* robot, XmlIndex* index) {
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (!name) continue;
+    if (index->bad_origin.empty()) checkOrigins(e, std::string(e->Value()) + " '" + name + "'", index);
     if (std::string(e->Value()) == "link") index->link_line[name] = e->Row();
     if (std::string(e->Value()) == "joint") {
       index->joint_line[name] = e->Row();
@@ -139,6 +167,7 @@ Result<RobotModel> RobotModel::loadUrdf(const std::string& urdf_path, std::strin
   XmlIndex xml;
   indexXml(robot, &xml);
   if (!xml.loop.empty()) return fail(xml.loop_line, "", xml.loop);
+  if (!xml.bad_origin.empty()) return fail(xml.bad_origin_line, "", xml.bad_origin);
 
   urdf::ModelInterfaceSharedPtr urdf;
   std::string why;

@@ -99,7 +99,7 @@ TEST(RobotModel, BadInputIsOneLineNamingFileAndElement) {
       {"notrobot.urdf", "<sdf/>\n", "", "", "", "root element must be <robot>", 1},
       {"unknown_tip.urdf", kTwoLinks, "a", "c", "tip_link", "unknown link 'c'", 0},
       {"tip_above.urdf", kTwoLinks, "b", "a", "tip_link", "is not below base_link 'b'", 2},
-      {"nan.urdf", nan_origin, "", "", "", "invalid URDF", 0},
+      {"nan.urdf", nan_origin, "", "", "", "joint 'j': origin xyz has a non-finite value 'nan'", 6},
       {"novel.urdf", no_velocity, "", "", "", "invalid URDF: joint limit: no velocity", 0},
       {"loop.urdf", loop, "", "", "", "kinematic loop through link 'a'", 10},
   };
