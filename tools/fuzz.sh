@@ -39,9 +39,17 @@ for t in "${targets[@]}"; do
   seed_dir="$build_dir/seeds"
   rm -rf "$seed_dir"; mkdir -p "$seed_dir"
   for d in "${seeds[@]}"; do cp "$d"/*.yaml "$seed_dir"/ 2>/dev/null || true; done
+  log="$build_dir/$t.log"
+  # the fuzzer's own exit status decides (a crash, leak, timeout or sanitizer report is non-zero)
+  status=0
   "$build_dir/tests/fuzz/$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build_dir/artifacts/$t-" \
-    "$corpus" "$seed_dir" 2>&1 | grep -E "^(#[0-9]+ *DONE|stat::number_of_executed_units|==[0-9]+==|SUMMARY|INFO: Seed)|ERROR|artifact" || true
-  test "${PIPESTATUS[0]}" -eq 0 || { echo "fuzz.sh: $t failed" >&2; exit 1; }
+    "$corpus" "$seed_dir" > "$log" 2>&1 || status=$?
+  grep -E "^(stat::number_of_executed_units|INFO: Seed)" "$log" || true
+  if [ "$status" -ne 0 ]; then
+    tail -n 60 "$log" >&2
+    echo "fuzz.sh: $t failed (exit $status); reproducer in $build_dir/artifacts/" >&2
+    exit 1
+  fi
 done
 echo "fuzz.sh: all targets ran clean"
