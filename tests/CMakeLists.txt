@@ -156,6 +156,19 @@ if(TANGENT_BUILD_TESTS)
     ${PROJECT_SOURCE_DIR}/data/replay/air_hockey.yaml)
   set_tests_properties(cli.validate_filter_presets PROPERTIES PASS_REGULAR_EXPRESSION "^ok")
 
+  # NaN and out-of-range numbers on the command line are refused before any work
+  foreach(flag "--tolerance;nan" "--max-edge;inf" "--tolerance;-1")
+    list(GET flag 0 name)
+    list(GET flag 1 value)
+    string(MAKE_C_IDENTIFIER "${name}_${value}" id)
+    add_test(NAME cli.spheres_bad_number_${id} COMMAND ${TANGENT_BIN} spheres ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml
+      -o ${CMAKE_CURRENT_BINARY_DIR}/never_${id}.yaml ${name} ${value})
+    set_tests_properties(cli.spheres_bad_number_${id} PROPERTIES WILL_FAIL TRUE)
+  endforeach()
+  add_test(NAME cli.replay_rate_nan COMMAND sh -c
+    "'${TANGENT_BIN}' filter replay ${FR3_REPLAY_SH} --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/nan_rate.csv' --rate nan 2>&1; test $? -ne 0 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/nan_rate.csv'")
+  set_tests_properties(cli.replay_rate_nan PROPERTIES PASS_REGULAR_EXPRESSION "not a finite number")
+
   # the installed package builds a consumer with find_package(tangent)
   add_test(NAME install.consumer COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}

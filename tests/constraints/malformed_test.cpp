@@ -1,5 +1,7 @@
 // The malformed corpus: every file must be rejected with the pinned line, column, key and reason.
 #include <gtest/gtest.h>
+
+#include "../common/case_name.hpp"
 #include <gmock/gmock.h>
 
 #include <functional>
@@ -87,11 +89,7 @@ const Case kCases[] = {
 
 INSTANTIATE_TEST_SUITE_P(Corpus, Malformed, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& param_info) {
-                           std::string name = param_info.param.file;
-                           name = name.substr(0, name.find('.'));
-                           for (auto& ch : name)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return name;
+                           return tangent::testing::caseName(param_info.param.file);
                          });
 
 TEST(Malformed, ReportsEveryProblemNotOnlyTheFirst) {

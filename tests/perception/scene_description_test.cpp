@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../common/case_name.hpp"
+
 #include <Eigen/Geometry>
 #include <random>
 
@@ -122,11 +124,7 @@ const Case kCases[] = {
 
 INSTANTIATE_TEST_SUITE_P(Corpus, MalformedScene, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& param_info) {
-                           std::string name = param_info.param.file;
-                           name = name.substr(0, name.find('.'));
-                           for (auto& ch : name)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return name;
+                           return tangent::testing::caseName(param_info.param.file);
                          });
 
 TEST(SceneDescription, FolderWithoutSceneYamlIsAnError) {

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include <unistd.h>
@@ -16,6 +17,19 @@
 #endif
 
 namespace {
+// CLI::Range lets NaN through (every comparison with NaN is false): numbers must be finite first
+CLI::Validator finiteRange(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v)) return "'" + text + "' is not a finite number";
+        if (v < lo || v > hi) return "'" + text + "' is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+        return std::string();
+      },
+      "FINITE in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
 // bad input on a subcommand: one line on stderr, exit 1
 [[noreturn]] void fail(const std::string& why) {
   std::cerr << "tangent: error: " << why << '\n';
@@ -117,9 +131,9 @@ int main(int argc, char** argv) {
   replay->add_option("--config", replay_options.config, "filter config (tangent/filter YAML); default: built-in");
   replay->add_option("--q0", replay_options.q0, "initial joint positions \"q1,...,qn\"")->required();
   replay->add_option("--actions", replay_options.actions, "CSV: t,a_0..a_{n-1} (rad/s) or t,vx,vy (m/s)")->required();
-  replay->add_option("--rate", replay_options.rate_hz, "control rate (Hz); default: the config's")->check(CLI::Range(1.0, 20000.0));
+  replay->add_option("--rate", replay_options.rate_hz, "control rate (Hz); default: the config's")->check(finiteRange(1.0, 20000.0));
   replay->add_option("--policy-rate", replay_options.policy_rate_hz, "space the CSV rows at this rate instead of their t")
-      ->check(CLI::Range(0.1, 20000.0));
+      ->check(finiteRange(0.1, 20000.0));
   replay->add_flag("--unsafe", replay_options.unsafe, "run the same actions without the filter, for comparison");
   replay->add_option("-o,--output", replay_options.output, "output CSV")->required();
   replay->callback([&] {
@@ -145,9 +159,9 @@ int main(int argc, char** argv) {
   spheres->add_option("--max-spheres", fit_options.max_spheres_total, "upper bound for the whole robot")
       ->check(CLI::Range(1, 4096))->capture_default_str();
   spheres->add_option("--tolerance", fit_options.tolerance_m, "coverage tolerance of the check (m)")
-      ->check(CLI::Range(0.0, 0.1))->capture_default_str();
+      ->check(finiteRange(0.0, 0.1))->capture_default_str();
   spheres->add_option("--max-edge", fit_options.max_edge_m, "mesh subdivision edge (m)")
-      ->check(CLI::Range(1e-4, 0.1))->capture_default_str();
+      ->check(finiteRange(1e-4, 0.1))->capture_default_str();
   spheres->add_option("--package", spheres_packages, "package:// root as NAME=PATH (repeatable)");
   spheres->add_option("--tip-link", tip_link, "last link of the chain, for a URDF that branches");
   spheres->add_option("--view", view_path, "also write a picture of meshes and spheres, .glb or .ply (mid-range pose)");
