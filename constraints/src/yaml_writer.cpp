@@ -122,6 +122,11 @@ Diagnostics writeTextFileAtomic(const std::string& path, const std::string& text
   return {};
 }
 
+namespace {
+// bytes, not characters: conservative for multi-byte UTF-8
+constexpr std::size_t kMaxImplicitKeyBytes = 1000;
+}  // namespace
+
 void YamlOut::indent() {
   if (pending_item_) {
     out_ << std::string(static_cast<std::size_t>(2 * (depth_ - 1)), ' ') << "- ";
@@ -133,7 +138,14 @@ void YamlOut::indent() {
 
 YamlOut& YamlOut::field(const std::string& key, const std::string& value) {
   indent();
-  out_ << key << ": " << value << '\n';
+  // YAML limits implicit keys to 1024 characters; a longer key (a user's joint or package name)
+  // is written as an explicit "? key" entry, whose ':' sits at the key's own indentation.
+  if (key.size() > kMaxImplicitKeyBytes) {
+    out_ << "? " << key << '\n' << std::string(static_cast<std::size_t>(2 * depth_), ' ') << ": "
+         << value << '\n';
+  } else {
+    out_ << key << ": " << value << '\n';
+  }
   return *this;
 }
 

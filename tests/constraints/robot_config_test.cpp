@@ -54,5 +54,24 @@ TEST(RobotConfig, RoundTrip) {
   EXPECT_EQ(writeRobotConfig(*back), writeRobotConfig(c));
 }
 
+// Found by fuzz_robot: YAML caps implicit keys at 1024 characters, so a long joint or package
+// name written as "key: value" did not read back. Such keys are written as "? key".
+TEST(RobotConfig, RoundTripsKeysLongerThanYamlsImplicitKeyLimit) {
+  RobotConfig c;
+  c.name = "r";
+  c.urdf = "r.urdf";
+  c.base_link = "a";
+  c.tip_link = "b";
+  const std::string long_name = std::string(1500, 'w') + "\x0b\xff";
+  c.packages = {{long_name, "/p"}, {"short", "."}};
+  c.held_joints = {{long_name, 0.04}, {"finger", 0.01}};
+  const std::string text = writeRobotConfig(c);
+  const auto back = parseRobotConfig(text, "r.yaml");
+  ASSERT_TRUE(back.ok()) << back.message();
+  EXPECT_EQ(back->packages, c.packages);
+  EXPECT_EQ(back->held_joints, c.held_joints);
+  EXPECT_EQ(writeRobotConfig(*back), text);
+}
+
 }  // namespace
 }  // namespace tangent::constraints
