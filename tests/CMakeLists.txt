@@ -43,14 +43,9 @@ if(TANGENT_BUILD_TESTS)
     LIBS tangent::constraints
     LABELS heavy)
 
-  find_package(OpenCV REQUIRED COMPONENTS core calib3d)
-  tangent_add_test(calib_tests
-    SOURCES calib/camera_model_test.cpp calib/camera_io_test.cpp
-    LIBS tangent::calib opencv_core opencv_calib3d)
-
-  tangent_add_test(perception_tests
-    SOURCES perception/scene_description_test.cpp
-    LIBS tangent::perception)
+  # areas with their own fragments (included, so paths and helpers stay those of this file)
+  include(calib/tests.cmake)
+  include(perception/tests.cmake)
 
   tangent_add_test(tools_tests
     SOURCES tools/validate_test.cpp

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include "cli_common.hpp"
 #include "filter_cmd.hpp"
 #include "robot_cmd.hpp"
 #include "spheres_cmd.hpp"
@@ -16,26 +17,8 @@
 #define TANGENT_VERSION "unknown"
 #endif
 
-namespace {
-// CLI::Range lets NaN through (every comparison with NaN is false): numbers must be finite first
-CLI::Validator finiteRange(double lo, double hi) {
-  return CLI::Validator(
-      [lo, hi](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(v)) return "'" + text + "' is not a finite number";
-        if (v < lo || v > hi) return "'" + text + "' is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-        return std::string();
-      },
-      "FINITE in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
-
-// bad input on a subcommand: one line on stderr, exit 1
-[[noreturn]] void fail(const std::string& why) {
-  std::cerr << "tangent: error: " << why << '\n';
-  throw CLI::RuntimeError(1);
-}
-}  // namespace
+using tangent::tools::fail;
+using tangent::tools::finiteRange;
 
 int main(int argc, char** argv) {
   CLI::App app{"Tangent: a safety layer for robot foundation models (perception -> constraints -> ATACOM)",
@@ -214,6 +197,9 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << view_path << '\n';
     }
   });
+
+  // subcommands that live in their own files (scene, render, calib, ...) register here
+  tangent::tools::addRegisteredCommands(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,6 @@
+# perception tests (included from tests/CMakeLists.txt: paths are relative to tests/)
+# every tests/perception/*_test.cpp belongs to perception_tests (sources mirror perception/src)
+file(GLOB PERCEPTION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/perception/*_test.cpp)
+tangent_add_test(perception_tests
+  SOURCES ${PERCEPTION_TEST_SOURCES}
+  LIBS tangent::perception)
