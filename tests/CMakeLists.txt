@@ -46,6 +46,7 @@ if(TANGENT_BUILD_TESTS)
   # areas with their own fragments (included, so paths and helpers stay those of this file)
   include(calib/tests.cmake)
   include(perception/tests.cmake)
+  include(tools/render.cmake)
 
   tangent_add_test(tools_tests
     SOURCES tools/validate_test.cpp

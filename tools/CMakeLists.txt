@@ -1,5 +1,8 @@
 find_package(CLI11 REQUIRED)
 
+# the synthetic renderer behind `tangent render` and the accuracy tests (not installed)
+add_subdirectory(render)
+
 # The command implementations, linked by the binary and by the CLI tests. An OBJECT library, so
 # that command files which only register themselves (cli_common.hpp) are never dropped by the
 # linker; every tools/tangent/*.cpp except main.cpp belongs to it.
@@ -9,6 +12,7 @@ add_library(tangent_cli OBJECT ${TANGENT_CLI_SOURCES})
 target_include_directories(tangent_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tangent)
 target_link_libraries(tangent_cli PUBLIC tangent_perception tangent_constraints tangent_calib CLI11::CLI11
   PRIVATE assimp::assimp tangent_warnings)
+target_link_libraries(tangent_cli PUBLIC tangent_render)
 
 add_executable(tangent tangent/main.cpp)
 target_link_libraries(tangent PRIVATE tangent_cli CLI11::CLI11 tangent_warnings)

@@ -21,7 +21,7 @@ done
 packages=(
   build-essential cmake pkg-config git ca-certificates ccache python3
   libeigen3-dev libyaml-cpp-dev libcli11-dev
-  libopencv-dev libpcl-dev libassimp-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
+  libopencv-dev libpng-dev libpcl-dev libassimp-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   liborocos-kdl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev

@@ -2,6 +2,7 @@
 // What a scene folder says (formats.md, "Scene folder"): cameras, frames and object roles.
 // Nothing here is computed from images; this is the input contract of the pipeline.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,24 @@ struct SceneObject {
   double margin_m = 0.0;  // added to every side of the fitted box
 };
 
+// Where a camera's image files live, relative to SceneDescription::root_dir.
+enum class ImageLayout {
+  kSceneFolder,  // formats.md "Scene folder": <camera>/depth|masks|rgb/<frame>...
+  kBop,          // a BOP scene: depth/<im:06d>, mask_visib/<im:06d>_<gt:06d>, rgb/ or gray/
+};
+
+// The one frame name of a BOP scene: each BOP image is its own camera, all taken "at once".
+inline constexpr const char* kBopFrame = "bop";
+
 struct SceneCamera {
   calib::CameraModel model;  // name, size, K, distortion, T_base_camera
   double depth_scale_m = 0.001;  // metres per depth unit of the uint16 PNGs
   std::string intrinsics_file;  // as written; empty when K is inline
+  ImageLayout layout = ImageLayout::kSceneFolder;
+  // kBop only: the image id (file stem <bop_image_id:06d>) and, per scene_gt.json instance in
+  // order, the id its mask_visib/<im>_<gt>.png pixels get in the InstanceMask
+  int bop_image_id = -1;
+  std::vector<std::uint32_t> bop_instance_ids;
 };
 
 struct SceneDescription {

@@ -1,0 +1,151 @@
+// The bundled scenes end to end: the constraint sets match the golden files within tolerances,
+// and the boxes match the renderer's ground truth (accuracy) on tabletop_3cam.
+//   regenerate the golden files: TANGENT_UPDATE_GOLDEN=1 build/tests/scene_golden_tests
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "tangent/constraints/constraint_set.hpp"
+#include "tangent/perception/pipeline.hpp"
+#include "tangent/render/geometry.hpp"
+#include "tangent/render/render.hpp"
+
+namespace tangent {
+namespace {
+
+const std::string kScenes = std::string(TANGENT_SOURCE_DIR) + "/data/scenes/";
+const std::string kGolden = std::string(TANGENT_TEST_DATA_DIR) + "/golden/scenes/";
+
+perception::SceneResult runBundled(const std::string& name) {
+  auto scene = perception::readSceneDescription(kScenes + name);
+  EXPECT_TRUE(scene) << scene.message();
+  if (!scene) return {};
+  auto views = perception::loadViews(*scene);
+  EXPECT_TRUE(views) << views.message();
+  if (!views) return {};
+  perception::PipelineOptions options;  // the CLI's defaults
+  options.source_scene = "data/scenes/" + name;
+  auto result = perception::runScenePipeline(*scene, *views, options);
+  EXPECT_TRUE(result) << result.message();
+  return result ? *result : perception::SceneResult{};
+}
+
+render::TrueBox toTrue(const constraints::Box& b, double shrink_m = 0.0) {
+  render::TrueBox t;
+  t.center_m = b.center_m;
+  t.R_base_box = b.R_base_box;
+  t.size_m = (b.size_m.array() - 2 * shrink_m).matrix();
+  return t;
+}
+
+class SceneGolden : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SceneGolden, ConstraintSetMatchesTheGoldenFile) {
+  const std::string name = GetParam();
+  const auto result = runBundled(name);
+  const std::string golden_path = kGolden + name + ".yaml";
+  if (std::getenv("TANGENT_UPDATE_GOLDEN")) {
+    ASSERT_TRUE(constraints::saveConstraintSet(result.constraints, golden_path).empty());
+    std::printf("rewrote %s\n", golden_path.c_str());
+    return;
+  }
+  auto golden = constraints::readConstraintSet(golden_path);
+  ASSERT_TRUE(golden) << golden.message();
+  const auto& got = result.constraints;
+  ASSERT_EQ(got.boxes.size(), golden->boxes.size());
+  for (std::size_t i = 0; i < got.boxes.size(); ++i) {
+    const auto& a = got.boxes[i];
+    const auto& b = golden->boxes[i];
+    SCOPED_TRACE(a.name);
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.views, b.views);
+    EXPECT_NEAR(static_cast<double>(a.points), static_cast<double>(b.points), 0.02 * static_cast<double>(b.points));
+    // boxes are compared as volumes (a symmetric object may turn its box about its axis)
+    EXPECT_GE(render::boxIoU(toTrue(a), toTrue(b)), 0.95);
+    EXPECT_NEAR(a.size_m.prod(), b.size_m.prod(), 0.03 * b.size_m.prod());
+  }
+  ASSERT_EQ(got.planes.size(), golden->planes.size());
+  for (std::size_t i = 0; i < got.planes.size(); ++i) {
+    EXPECT_GT(got.planes[i].normal.dot(golden->planes[i].normal), std::cos(0.5 * M_PI / 180));
+    EXPECT_NEAR(got.planes[i].offset_m, golden->planes[i].offset_m, 0.002);
+  }
+  EXPECT_EQ(got.margin_m, golden->margin_m);
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, SceneGolden, ::testing::Values("tabletop_3cam", "tabletop_small"));
+
+// Against the renderer's ground truth, for objects that every camera sees well (>= 1000 visible
+// pixels in each of the three views):
+//  * IoU >= 0.85 between the box (object margin removed) and the true surface's tight box in the
+//    box's own orientation. Comparing with one fixed "true box" would punish symmetric objects
+//    (a can's box may turn freely about its axis) and near-ties (a mug's handle); so, separately,
+//    that orientation must be near-optimal: its tight true box within 10% of the true
+//    minimum box's volume.
+//  * the box holds >= 99% of the true surface (the hidden bottom and back included) within 3 mm,
+//    the depth noise at 1 m (sigma = 0.8 mm + 2.5 mm/m^2 z^2) and below the calibration error.
+//  * every box holds all the inlier points it was fitted to, exactly.
+TEST(SceneAccuracy, Tabletop3camBoxesMatchTheGroundTruth) {
+  const auto result = runBundled("tabletop_3cam");
+  auto truth = render::readGroundTruth(kScenes + "tabletop_3cam/ground_truth.yaml");
+  ASSERT_TRUE(truth) << truth.message();
+  auto scene = perception::readSceneDescription(kScenes + "tabletop_3cam");
+  ASSERT_TRUE(scene);
+  int checked = 0;
+  std::printf("%-12s %8s %12s %10s %10s\n", "object", "IoU", "orientation", "surface", "views");
+  for (const auto& fit : result.fits) {
+    const auto* object = truth->findObject(fit.id);
+    ASSERT_NE(object, nullptr) << fit.name;
+    for (const auto& cloud : result.clouds) {
+      if (cloud.id != fit.id) continue;
+      for (Eigen::Index i = 0; i < cloud.points_base.cols(); ++i)
+        ASSERT_TRUE(fit.box.contains(cloud.points_base.col(i), 1e-9)) << fit.name << " point " << i;
+    }
+    bool fully_seen = truth->cameras.size() == 3;
+    for (const auto& cam : truth->cameras) {
+      const auto it = cam.visible_pixels.find(fit.id);
+      fully_seen = fully_seen && it != cam.visible_pixels.end() && it->second >= 1000;
+    }
+    const double margin = scene->findObject(fit.id) ? scene->findObject(fit.id)->margin_m : 0.0;
+    render::TrueBox fitted;
+    fitted.center_m = fit.box.center_base;
+    fitted.R_base_box = fit.box.R_base_box;
+    fitted.size_m = fit.box.size_m;
+    render::TrueBox without_margin = fitted;
+    without_margin.size_m.array() -= 2 * margin;
+
+    // the true surface's tight box in the fitted orientation
+    const auto samples = render::sampleSurface(*object, 20000, 42);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
+    std::size_t inside = 0;
+    for (const auto& p : samples) {
+      const Eigen::Vector3d local = fitted.R_base_box.transpose() * p;
+      lo = lo.cwiseMin(local);
+      hi = hi.cwiseMax(local);
+      inside += fitted.contains(p, 0.003) ? 1 : 0;
+    }
+    render::TrueBox tight;
+    tight.R_base_box = fitted.R_base_box;
+    tight.center_m = fitted.R_base_box * ((lo + hi) / 2);
+    tight.size_m = hi - lo;
+    const double iou = render::boxIoU(without_margin, tight);
+    const double orientation = tight.volume() / object->trueBox().volume();
+    const double surface = static_cast<double>(inside) / static_cast<double>(samples.size());
+    std::printf("%-12s %8.3f %12.3f %9.2f%% %10zu%s\n", fit.name.c_str(), iou, orientation, 100 * surface,
+                fit.views, fully_seen ? "" : "  (not fully seen: not asserted)");
+    if (!fully_seen) continue;
+    ++checked;
+    EXPECT_GE(iou, 0.85) << fit.name;
+    EXPECT_LE(orientation, 1.10) << fit.name;
+    EXPECT_GE(surface, 0.99) << fit.name;
+  }
+  EXPECT_GE(checked, 4);  // the scene is built so that most obstacles are seen by all cameras
+}
+
+}  // namespace
+}  // namespace tangent

@@ -1,0 +1,358 @@
+#include "tangent/perception/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <random>
+
+namespace tangent::perception {
+namespace {
+
+// A camera 1 m above a table (z = 0 in the base frame), looking straight down.
+SceneCamera downCamera(int width = 160, int height = 120) {
+  SceneCamera c;
+  c.model.name = "down";
+  c.model.width = width;
+  c.model.height = height;
+  c.model.K << 150, 0, width / 2.0 - 0.5, 0, 150, height / 2.0 - 0.5, 0, 0, 1;
+  // camera z (forward) = base -z, camera x = base x, camera y = base -y
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  c.model.T_base_camera = Eigen::Isometry3d::Identity();
+  c.model.T_base_camera.linear() = R;
+  c.model.T_base_camera.translation() = Eigen::Vector3d(0, 0, 1.0);
+  return c;
+}
+
+// Table at depth 1 m everywhere; a square block of id 1 whose top is `top_m` above the table,
+// covering pixels [u0, u1) x [v0, v1).
+View blockView(const SceneCamera& cam, int u0, int u1, int v0, int v1, double top_m) {
+  View v;
+  v.depth.width = v.mask.width = cam.model.width;
+  v.depth.height = v.mask.height = cam.model.height;
+  v.depth.depth_m.assign(static_cast<std::size_t>(cam.model.width * cam.model.height), 1.0f);
+  v.mask.ids.assign(v.depth.depth_m.size(), 0);
+  for (int y = v0; y < v1; ++y)
+    for (int x = u0; x < u1; ++x) {
+      v.depth.depth_m[static_cast<std::size_t>(y * cam.model.width + x)] = static_cast<float>(1.0 - top_m);
+      v.mask.ids[static_cast<std::size_t>(y * cam.model.width + x)] = 1;
+    }
+  return v;
+}
+
+SceneDescription oneCameraScene() {
+  SceneDescription s;
+  s.cameras.push_back(downCamera());
+  s.frames = {"000000"};
+  s.root_dir = "/virtual";
+  return s;
+}
+
+TEST(Pipeline, LiftsPixelsThroughThePinholeModelIntoTheBaseFrame) {
+  const auto cam = downCamera();
+  PipelineOptions o;
+  o.erode_px = 0;
+  o.discontinuity_abs_m = 1.0;  // keep the block's edge pixels: this test counts them
+  const View view = blockView(cam, 60, 100, 40, 80, 0.1);
+  const LiftedView lifted = liftView(cam, view, o);
+  ASSERT_EQ(lifted.ids, std::vector<std::uint32_t>{1});
+  EXPECT_EQ(lifted.mask_pixels, std::vector<std::size_t>{40 * 40});
+  ASSERT_EQ(lifted.points[0].cols(), 40 * 40);
+  // every object point lies on the block's top (z = 0.1) and re-projects onto its own pixel
+  for (Eigen::Index i = 0; i < lifted.points[0].cols(); ++i) {
+    const Eigen::Vector3d p = lifted.points[0].col(i);
+    EXPECT_NEAR(p.z(), 0.1, 1e-6);
+    const auto px = cam.model.project(cam.model.T_base_camera.inverse() * p);
+    ASSERT_TRUE(px);
+    EXPECT_NEAR(px->x() - std::round(px->x()), 0.0, 1e-6);
+    EXPECT_GE(px->x(), 60 - 1e-6);
+    EXPECT_LT(px->x(), 100);
+  }
+  // the table, sub-sampled every third pixel, at z = 0 (block pixels excluded)
+  EXPECT_GT(lifted.background.cols(), 100);
+  EXPECT_LT(lifted.background.row(2).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(Pipeline, LiftingUndistortsPixelCoordinates) {
+  auto cam = downCamera();
+  cam.model.distortion_model = calib::DistortionModel::kPlumbBob;
+  cam.model.distortion = {-0.2, 0.05, 0.001, -0.001, 0.0};
+  PipelineOptions o;
+  o.erode_px = 0;
+  o.discontinuity_abs_m = 1.0;  // the block edge is not what this test is about
+  const View view = blockView(cam, 0, 160, 0, 120, 0.2);
+  const LiftedView lifted = liftView(cam, view, o);
+  ASSERT_EQ(lifted.points.size(), 1u);
+  double worst = 0;
+  for (Eigen::Index i = 0; i < lifted.points[0].cols(); i += 7) {
+    const Eigen::Vector3d p_camera = cam.model.T_base_camera.inverse() * lifted.points[0].col(i);
+    EXPECT_NEAR(p_camera.z(), 0.8, 1e-6);
+    const auto px = cam.model.project(p_camera);
+    ASSERT_TRUE(px);
+    worst = std::max(worst, std::abs(px->x() - std::round(px->x())) + std::abs(px->y() - std::round(px->y())));
+  }
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(Pipeline, ErosionRejectsPixelsNearMaskEdges) {
+  const auto cam = downCamera();
+  PipelineOptions o;
+  o.discontinuity_abs_m = 1.0;
+  const View view = blockView(cam, 60, 100, 40, 80, 0.1);
+  o.erode_px = 3;
+  const LiftedView lifted = liftView(cam, view, o);
+  ASSERT_EQ(lifted.points.size(), 1u);
+  // pixels within 3 of the boundary go: (40 - 2*3) squared remain, give or take the one-sided edge
+  EXPECT_LE(lifted.points[0].cols(), 35 * 35);
+  EXPECT_GE(lifted.points[0].cols(), 33 * 33);
+  EXPECT_EQ(static_cast<std::size_t>(lifted.points[0].cols()) + lifted.rejected_edge, 40u * 40u);
+}
+
+TEST(Pipeline, FlyingPixelsAndOutOfRangeDepthsAreRejected) {
+  const auto cam = downCamera();
+  PipelineOptions o;
+  o.erode_px = 0;
+  View view = blockView(cam, 60, 100, 40, 80, 0.1);
+  // a mixed pixel inside the block: halfway between block top and table
+  view.depth.depth_m[static_cast<std::size_t>(60 * cam.model.width + 80)] = 0.95f;
+  // a depth beyond the range
+  view.depth.depth_m[static_cast<std::size_t>(50 * cam.model.width + 70)] = 9.0f;
+  const LiftedView lifted = liftView(cam, view, o);
+  EXPECT_GE(lifted.rejected_flying, 1u);
+  EXPECT_EQ(lifted.rejected_range, 1u);
+  for (Eigen::Index i = 0; i < lifted.points[0].cols(); ++i) EXPECT_NEAR(lifted.points[0](2, i), 0.1, 1e-6);
+}
+
+TEST(Pipeline, FusesTheSameIdAcrossViews) {
+  SceneDescription scene = oneCameraScene();
+  scene.cameras.push_back(downCamera());
+  scene.cameras[1].model.name = "second";
+  scene.objects.push_back({1, "block", ObjectRole::kObstacle, 0.01});
+  LiftedView a, b;
+  a.camera_index = 0;
+  b.camera_index = 1;
+  a.ids = {1};
+  a.points = {Eigen::Matrix3Xd::Random(3, 10)};
+  b.ids = {1, 2};
+  b.points = {Eigen::Matrix3Xd::Random(3, 5), Eigen::Matrix3Xd::Random(3, 3)};
+  const auto clouds = fuseObjects(scene, {a, b});
+  ASSERT_EQ(clouds.size(), 2u);
+  EXPECT_EQ(clouds[0].name, "block");
+  EXPECT_EQ(clouds[0].points_base.cols(), 15);
+  EXPECT_EQ(clouds[0].views, (std::vector<std::size_t>{0, 1}));
+  EXPECT_DOUBLE_EQ(clouds[0].margin_m, 0.01);
+  EXPECT_EQ(clouds[1].name, "obj_2");
+  EXPECT_EQ(clouds[1].views, std::vector<std::size_t>{1});
+  EXPECT_TRUE(clouds[0].points_base.leftCols(10).isApprox(a.points[0]));
+}
+
+TEST(Pipeline, CleaningRemovesStrayPointsAndKeepsTheObject) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  ObjectCloud c;
+  c.id = 3;
+  const int n = 4000;
+  c.points_base.resize(3, n + 5);
+  for (int i = 0; i < n; ++i) c.points_base.col(i) = Eigen::Vector3d(u(rng), u(rng), u(rng) + 0.5);
+  for (int i = 0; i < 5; ++i) c.points_base.col(n + i) = Eigen::Vector3d(0.4 + 0.05 * i, 0.3, 0.9);  // far strays
+  c.raw_points = n + 5;
+  PipelineOptions o;
+  cleanCloud(&c, o);
+  EXPECT_LT(c.fit_points.cols(), c.points_base.cols());  // voxel centroids, fewer than the points
+  EXPECT_GE(c.points_base.cols(), n * 97 / 100);
+  EXPECT_LT(c.points_base.row(0).maxCoeff(), 0.051);  // every stray point is gone
+  EXPECT_LT(c.fit_points.row(0).maxCoeff(), 0.051);
+}
+
+TEST(Pipeline, DetectsTheTablePlaneWithItsNormalTowardsTheCameras) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  // a table tilted by 5 degrees, plus clutter above it
+  const Eigen::Vector3d n = Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  Eigen::Matrix3Xd pts(3, 3000);
+  for (int i = 0; i < 2400; ++i) pts.col(i) = 0.7 * n + u(rng) * e1 + u(rng) * e2 + noise(rng) * n;
+  for (int i = 2400; i < 3000; ++i) pts.col(i) = Eigen::Vector3d(u(rng), u(rng), 0.8 + std::abs(u(rng)));
+  PipelineOptions o;
+  std::size_t inliers = 0;
+  // cameras below: the normal must point down
+  auto plane = detectPlane(pts, Eigen::Vector3d(0, 0, -1), o, &inliers);
+  ASSERT_TRUE(plane) << plane.message();
+  EXPECT_GT(plane->normal.dot(-n), 0.9999);
+  EXPECT_NEAR(plane->offset_m, -0.7, 0.002);
+  EXPECT_GE(inliers, 2300u);
+  auto up = detectPlane(pts, Eigen::Vector3d(0, 0, 3), o);
+  ASSERT_TRUE(up);
+  EXPECT_GT(up->normal.dot(n), 0.9999);
+  EXPECT_FALSE(detectPlane(pts.leftCols(50), Eigen::Vector3d(0, 0, 3), o));
+}
+
+ObjectCloud cubeTopAndSides(double bottom_m, double side_m, int per_face, std::mt19937* rng) {
+  // the visible faces of a cube (top and four sides), never its bottom
+  std::uniform_real_distribution<double> u(-side_m / 2, side_m / 2);
+  std::uniform_real_distribution<double> h(bottom_m, bottom_m + side_m);
+  ObjectCloud c;
+  c.id = 5;
+  c.name = "cube";
+  c.views = {0};
+  c.points_base.resize(3, 5 * per_face);
+  int k = 0;
+  for (int i = 0; i < per_face; ++i) c.points_base.col(k++) = Eigen::Vector3d(u(*rng), u(*rng), bottom_m + side_m);
+  for (int s = 0; s < 4; ++s)
+    for (int i = 0; i < per_face; ++i) {
+      const double a = u(*rng), z = h(*rng), e = (s % 2 ? 1 : -1) * side_m / 2;
+      c.points_base.col(k++) = s < 2 ? Eigen::Vector3d(e, a, z) : Eigen::Vector3d(a, e, z);
+    }
+  c.fit_points = c.points_base;
+  return c;
+}
+
+TEST(Pipeline, SupportCompletionExtendsBoxesOfObjectsStandingOnTheTable) {
+  std::mt19937 rng(3);
+  constraints::Plane table;
+  table.normal = Eigen::Vector3d::UnitZ();
+  table.offset_m = 0.0;
+  PipelineOptions o;
+  // seen from 1 cm above the table up: the box must reach down to the table
+  auto cube = cubeTopAndSides(0.01, 0.1, 300, &rng);
+  auto fit = fitObjectBox(cube, table, o);
+  ASSERT_TRUE(fit) << fit.message();
+  EXPECT_TRUE(fit->completed);
+  EXPECT_NEAR(fit->gap_to_table_m, 0.01, 1e-3);
+  const auto& b = fit->box;
+  const double bottom = b.center_base.z() - (b.R_base_box.transpose().col(2).cwiseAbs().dot(b.size_m)) / 2;
+  EXPECT_NEAR(bottom, 0.0, 1e-6);
+  // hovering 10 cm up: not completed, the box keeps the seen extent
+  auto high = cubeTopAndSides(0.10, 0.1, 300, &rng);
+  auto fit_high = fitObjectBox(high, table, o);
+  ASSERT_TRUE(fit_high);
+  EXPECT_FALSE(fit_high->completed);
+  o.support_completion = false;
+  auto fit_off = fitObjectBox(cube, table, o);
+  ASSERT_TRUE(fit_off);
+  EXPECT_FALSE(fit_off->completed);
+  EXPECT_LT(fit_off->box.volume(), fit->box.volume());
+}
+
+TEST(Pipeline, BoxesHoldEveryInlierPointAndTheMargin) {
+  std::mt19937 rng(5);
+  auto cube = cubeTopAndSides(0.2, 0.08, 400, &rng);
+  PipelineOptions o;
+  cleanCloud(&cube, o);  // fit_points become voxel centroids, strictly inside the raw extent
+  cube.margin_m = 0.0;
+  auto fit = fitObjectBox(cube, std::nullopt, o);
+  ASSERT_TRUE(fit);
+  for (Eigen::Index i = 0; i < cube.points_base.cols(); ++i)
+    EXPECT_TRUE(fit->box.contains(cube.points_base.col(i), 1e-9)) << i;
+  cube.margin_m = 0.01;
+  auto inflated = fitObjectBox(cube, std::nullopt, o);
+  ASSERT_TRUE(inflated);
+  EXPECT_TRUE((inflated->box.size_m - fit->box.size_m).isApprox(Eigen::Vector3d::Constant(0.02), 1e-9));
+}
+
+TEST(Pipeline, RunsEndToEndAndSkipsTargetsAndSparseObjects) {
+  SceneDescription scene = oneCameraScene();
+  scene.objects.push_back({1, "block", ObjectRole::kObstacle, 0.0});
+  scene.objects.push_back({2, "apple", ObjectRole::kTarget, 0.0});
+  scene.objects.push_back({4, "ghost", ObjectRole::kObstacle, 0.0});
+  const auto& cam = scene.cameras[0];
+  View view = blockView(cam, 20, 70, 20, 70, 0.1);
+  // the target: a second block; and id 3, a speck of 4 pixels
+  for (int y = 30; y < 60; ++y)
+    for (int x = 100; x < 130; ++x) {
+      view.depth.depth_m[static_cast<std::size_t>(y * cam.model.width + x)] = 0.95f;
+      view.mask.ids[static_cast<std::size_t>(y * cam.model.width + x)] = 2;
+    }
+  for (int y = 100; y < 102; ++y)
+    for (int x = 140; x < 142; ++x) view.mask.ids[static_cast<std::size_t>(y * cam.model.width + x)] = 3;
+  view.frame = "000000";
+  PipelineOptions o;
+  o.erode_px = 1;
+  auto r = runScenePipeline(scene, {view}, o);
+  ASSERT_TRUE(r) << r.message();
+  ASSERT_TRUE(r->table);
+  EXPECT_NEAR(r->table->offset_m, 0.0, 1e-3);
+  EXPECT_GT(r->table->normal.z(), 0.999);  // towards the camera above
+  ASSERT_EQ(r->constraints.boxes.size(), 1u);
+  const auto& box = r->constraints.boxes[0];
+  EXPECT_EQ(box.name, "block");
+  EXPECT_EQ(box.views, 1);
+  // only the block's top (z = 0.1) is seen and nothing below it: completion takes the box down to
+  // the table
+  const double height = box.R_base_box.transpose().col(2).cwiseAbs().dot(box.size_m);
+  EXPECT_NEAR(height, 0.1, 1e-3);
+  EXPECT_NEAR(box.center_m.z(), 0.05, 1e-3);
+  ASSERT_EQ(r->constraints.planes.size(), 1u);
+  // warnings: the 4-pixel speck (id 3) and the declared but unseen ghost
+  bool speck = false, ghost = false;
+  for (const auto& w : r->warnings) {
+    speck |= w.find("obj_3") != std::string::npos && w.find("points") != std::string::npos;
+    ghost |= w.find("ghost") != std::string::npos;
+  }
+  EXPECT_TRUE(speck);
+  EXPECT_TRUE(ghost);
+  EXPECT_FALSE(runScenePipeline(scene, {}, o));
+}
+
+// A block held 20 cm above the table, seen by a camera from the side: the camera sees the table
+// behind the gap, so the box is not completed; from straight above nothing below the block is
+// visible, so it is.
+TEST(Pipeline, FreeSpaceSeenBelowAnObjectPreventsCompletion) {
+  SceneDescription scene = oneCameraScene();
+  // a side camera at table height + 10 cm, 1 m away along -x, looking along +x
+  SceneCamera side = downCamera(200, 150);
+  side.model.name = "side";
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0, -1, 0);  // camera x = base -y
+  R.col(1) = Eigen::Vector3d(0, 0, -1);  // camera y (down) = base -z
+  R.col(2) = Eigen::Vector3d(1, 0, 0);   // forward = base +x
+  side.model.T_base_camera.linear() = R;
+  side.model.T_base_camera.translation() = Eigen::Vector3d(-1.0, 0, 0.1);
+  scene.cameras = {side};
+  // the side camera sees a wall 1 m behind the block (x = 1) everywhere, and the block
+  View view;
+  view.camera_index = 0;
+  view.depth.width = view.mask.width = 200;
+  view.depth.height = view.mask.height = 150;
+  view.depth.depth_m.assign(200 * 150, 2.0f);
+  view.mask.ids.assign(200 * 150, 0);
+  ObjectCloud cloud;
+  cloud.id = 1;
+  cloud.name = "held";
+  // the block: x in [-0.05, 0.05], y in [-0.05, 0.05], z in [0.2, 0.3]; its front face at x = -0.05
+  std::vector<Eigen::Vector3d> pts;
+  for (double y = -0.05; y <= 0.05; y += 0.005)
+    for (double z = 0.2; z <= 0.3; z += 0.005) pts.emplace_back(-0.05, y, z);
+  cloud.points_base.resize(3, static_cast<Eigen::Index>(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    cloud.points_base.col(static_cast<Eigen::Index>(i)) = pts[i];
+    const auto px = side.model.project(side.model.T_base_camera.inverse() * pts[i]);
+    ASSERT_TRUE(px);
+    const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
+    view.depth.depth_m[static_cast<std::size_t>(v * 200 + u)] = 0.95f;
+    view.mask.ids[static_cast<std::size_t>(v * 200 + u)] = 1;
+  }
+  cloud.fit_points = cloud.points_base;
+  constraints::Plane table;
+  EXPECT_GT(freeSpaceBelow(cloud, table, scene, {view}), 0.9);
+  // the same block, but the camera's view of the gap is blocked by the object itself (mask id 1,
+  // nearer than the samples): nothing is seen free
+  View blocked = view;
+  for (auto& id : blocked.mask.ids) id = 1;
+  for (auto& z : blocked.depth.depth_m) z = 0.9f;
+  EXPECT_EQ(freeSpaceBelow(cloud, table, scene, {blocked}), 0.0);
+
+  PipelineOptions o;
+  auto hovering = fitObjectBox(cloud, table, o, /*support_occluded=*/false);
+  ASSERT_TRUE(hovering);
+  EXPECT_FALSE(hovering->completed);
+  auto occluded = fitObjectBox(cloud, table, o, /*support_occluded=*/true);
+  ASSERT_TRUE(occluded);
+  EXPECT_TRUE(occluded->completed);
+  EXPECT_TRUE(occluded->support_occluded);
+}
+
+}  // namespace
+}  // namespace tangent::perception

@@ -1,0 +1,370 @@
+#include "tangent/render/render.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "random.hpp"
+#include "tangent/constraints/detail/yaml_writer.hpp"
+
+namespace tangent::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+// an object's base-frame bounding sphere: most rays miss most objects, and this test is cheap
+struct Culled {
+  const RenderObject* object;
+  Eigen::Vector3d center_base;
+  double radius_m;
+};
+
+// where the ray enters and leaves a sphere; false on a miss (d need not be unit)
+bool sphereSpan(const Eigen::Vector3d& center, double radius, const Ray& ray, double* t_in, double* t_out) {
+  const Eigen::Vector3d oc = ray.origin - center;
+  const double a = ray.direction.squaredNorm(), b = oc.dot(ray.direction), c = oc.squaredNorm() - radius * radius;
+  const double disc = b * b - a * c;
+  if (disc < 0) return false;
+  *t_in = (-b - std::sqrt(disc)) / a;
+  *t_out = (-b + std::sqrt(disc)) / a;
+  return true;
+}
+
+std::uint8_t shade(std::uint8_t c, double f) {
+  return static_cast<std::uint8_t>(std::clamp(std::lround(c * f), 0l, 255l));
+}
+
+}  // namespace
+
+TrueBox Table::box() const {
+  TrueBox b;
+  b.center_m = Eigen::Vector3d(center_m.x(), center_m.y(), height_m - thickness_m / 2);
+  b.size_m = Eigen::Vector3d(size_m.x(), size_m.y(), thickness_m);
+  return b;
+}
+
+const char* toString(MaskLayout layout) {
+  switch (layout) {
+    case MaskLayout::kBinary: return "binary";
+    case MaskLayout::kSam2: return "sam2";
+    default: return "palette";
+  }
+}
+
+CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
+  const calib::CameraModel& model = spec.cameras.at(camera_index).model;
+  CleanView view;
+  view.width = model.width;
+  view.height = model.height;
+  const std::size_t n = static_cast<std::size_t>(view.width) * view.height;
+  view.depth_m.assign(n, 0.0);
+  view.ids.assign(n, 0);
+  view.rgb.assign(3 * n, 0);
+  for (const auto& o : spec.objects) view.visible_pixels[o.id] = 0;
+
+  std::vector<Culled> culled;
+  for (const auto& o : spec.objects) {
+    const Eigen::AlignedBox3d local = o.localBounds();
+    culled.push_back({&o, o.T_base_object * local.center(), 0.5 * local.sizes().norm() + 1e-9});
+  }
+  const TrueBox table = spec.table.box();
+  const Eigen::Matrix3d R_base_camera = model.T_base_camera.linear();
+  const Eigen::Vector3d origin = model.T_base_camera.translation();
+  const Eigen::Vector3d light = spec.light_direction_base.normalized();
+  const std::array<std::uint8_t, 3> background{25, 25, 30};
+
+  for (int v = 0; v < view.height; ++v) {
+    for (int u = 0; u < view.width; ++u) {
+      const Eigen::Vector2d xy = model.undistortNormalized(Eigen::Vector2d(u, v));
+      // direction with camera z = 1: the hit parameter t is the depth along the optical axis
+      const Ray ray{origin, R_base_camera * Eigen::Vector3d(xy.x(), xy.y(), 1.0)};
+      std::optional<Hit> best;
+      const RenderObject* hit_object = nullptr;
+      int surface = 0;  // 0 nothing, 1 object, 2 table, 3 floor
+      for (const auto& c : culled) {
+        double t_in, t_out;
+        if (!sphereSpan(c.center_base, c.radius_m, ray, &t_in, &t_out) || !(t_out > 0) || (best && t_in > best->t))
+          continue;
+        auto hit = c.object->intersect(ray);
+        if (hit && (!best || hit->t < best->t)) {
+          best = hit;
+          hit_object = c.object;
+          surface = 1;
+        }
+      }
+      const Ray table_ray{ray.origin - table.center_m, ray.direction};
+      if (auto hit = intersectBox(table.size_m / 2, table_ray); hit && (!best || hit->t < best->t)) {
+        best = hit;
+        hit_object = nullptr;
+        surface = 2;
+      }
+      if (spec.floor.enabled && !best && ray.direction.z() < 0) {
+        const double t = (spec.floor.height_m - ray.origin.z()) / ray.direction.z();
+        if (t > 0) {
+          best = Hit{t, Eigen::Vector3d::UnitZ()};
+          surface = 3;
+        }
+      }
+      const std::size_t i = static_cast<std::size_t>(v) * view.width + u;
+      std::array<std::uint8_t, 3> colour = background;
+      double brightness = 1.0;
+      if (best) {
+        view.depth_m[i] = best->t;
+        // Lambert with an ambient floor, so faces turned away from the light stay readable
+        brightness = 0.3 + 0.7 * std::max(0.0, best->normal.dot(light));
+        if (surface == 1) {
+          view.ids[i] = static_cast<std::uint16_t>(hit_object->id);
+          ++view.visible_pixels[hit_object->id];
+          colour = hit_object->colour_rgb;
+        } else if (surface == 2) {
+          colour = spec.table.colour_rgb;
+          if (spec.table.checker_m > 0) {
+            const Eigen::Vector3d p = ray.origin + best->t * ray.direction;
+            const long cell = static_cast<long>(std::floor(p.x() / spec.table.checker_m)) +
+                              static_cast<long>(std::floor(p.y() / spec.table.checker_m));
+            if (cell % 2 != 0) brightness *= 0.8;
+          }
+        } else {
+          colour = spec.floor.colour_rgb;
+        }
+      }
+      for (int k = 0; k < 3; ++k) view.rgb[3 * i + static_cast<std::size_t>(k)] = shade(colour[static_cast<std::size_t>(k)], brightness);
+    }
+  }
+  return view;
+}
+
+std::uint64_t noiseSeed(std::uint64_t spec_seed, std::size_t camera_index, std::size_t frame_index) {
+  return detail::mixSeed(detail::mixSeed(spec_seed * 0x100000001b3ull + camera_index) + frame_index);
+}
+
+std::vector<double> applyNoise(const CleanView& clean, const NoiseModel& noise, std::uint64_t seed) {
+  detail::Rng rng(seed);
+  const int W = clean.width, H = clean.height, w = noise.edge_width_px;
+  std::vector<double> out(clean.depth_m.size(), 0.0);
+  const bool edges = w > 0 && (noise.edge_dropout > 0 || noise.flying_probability > 0);
+  for (int v = 0; v < H; ++v) {
+    for (int u = 0; u < W; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * W + u;
+      const double z0 = clean.depth_m[i];
+      if (!(z0 > 0)) continue;
+      double z = z0;
+      // a depth edge within w pixels: the neighbour across it that differs most
+      bool near_edge = false;
+      double other = 0;
+      if (edges) {
+        for (int dv = -w; dv <= w; ++dv) {
+          for (int du = -w; du <= w; ++du) {
+            const int uu = u + du, vv = v + dv;
+            if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
+            const double zq = clean.depth_m[static_cast<std::size_t>(vv) * W + uu];
+            if (!(zq > 0)) {
+              near_edge = true;  // the silhouette against nothing
+            } else if (std::abs(zq - z0) > noise.edge_threshold_m) {
+              near_edge = true;
+              if (std::abs(zq - z0) > std::abs(other - z0) || other == 0) other = zq;
+            }
+          }
+        }
+      }
+      if (near_edge) {
+        const double draw = rng.uniform();
+        if (draw < noise.edge_dropout) continue;
+        // rescale the remaining draw, so one number decides dropout and flying
+        const double rest = (draw - noise.edge_dropout) / (1 - noise.edge_dropout);
+        if (other > 0 && rest < noise.flying_probability) z = z0 + rng.uniform() * (other - z0);
+      }
+      if (noise.dropout > 0 && rng.uniform() < noise.dropout) continue;
+      z += noise.sigma(z) * rng.normal();
+      if (z < noise.min_depth_m || z > noise.max_depth_m) continue;
+      out[i] = z;
+    }
+  }
+  return out;
+}
+
+std::vector<std::uint16_t> quantizeDepth(const std::vector<double>& depth_m, double depth_scale_m) {
+  std::vector<std::uint16_t> out(depth_m.size(), 0);
+  for (std::size_t i = 0; i < depth_m.size(); ++i) {
+    if (!(depth_m[i] > 0)) continue;
+    const double units = std::round(depth_m[i] / depth_scale_m);
+    if (units <= 65535) out[i] = static_cast<std::uint16_t>(units);
+  }
+  return out;
+}
+
+Eigen::Isometry3d perturbExtrinsic(const Eigen::Isometry3d& T_base_camera_true, const NoiseModel& noise,
+                                   std::uint64_t seed) {
+  detail::Rng rng(seed);
+  auto direction = [&rng] {
+    Eigen::Vector3d d(rng.normal(), rng.normal(), rng.normal());
+    return d.norm() > 1e-12 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::UnitX();
+  };
+  const Eigen::Vector3d axis = direction();
+  const Eigen::Vector3d shift = direction();
+  // the error acts in the camera frame: a rotation about the camera centre, then a shift
+  Eigen::Isometry3d T_camera_written = Eigen::Isometry3d::Identity();
+  T_camera_written.linear() = Eigen::AngleAxisd(noise.extrinsic_rotation_rad, axis).toRotationMatrix();
+  T_camera_written.translation() = noise.extrinsic_translation_m * shift;
+  return T_base_camera_true * T_camera_written;
+}
+
+perception::SceneDescription sceneDescription(const RenderSpec& spec) {
+  perception::SceneDescription scene;
+  scene.frame = "base";
+  for (const auto& cam : spec.cameras) {
+    perception::SceneCamera c;
+    c.model = cam.model;
+    c.model.T_base_camera = cam.T_base_camera_written;
+    c.depth_scale_m = cam.depth_scale_m;
+    scene.cameras.push_back(c);
+  }
+  scene.frames = spec.frames;
+  for (const auto& o : spec.objects) scene.objects.push_back({o.id, o.name, o.role, o.margin_m});
+  return scene;
+}
+
+namespace {
+
+std::string objText(const constraints::TriangleMesh& mesh, const std::string& name) {
+  std::string out = "# " + name + ": object frame, metres (written by tangent render)\n";
+  char line[128];
+  for (const auto& v : mesh.vertices) {
+    std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
+    out += line;
+  }
+  for (const auto& t : mesh.triangles) {
+    std::snprintf(line, sizeof line, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    out += line;
+  }
+  return out;
+}
+
+bool looksRendered(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir / "ground_truth.yaml", ec) && fs::is_regular_file(dir / "scene.yaml", ec);
+}
+
+}  // namespace
+
+Result<RenderSummary> renderScene(const RenderSpec& spec, const std::string& out_dir, MaskLayout layout, bool replace,
+                                  const std::function<void(const RenderProgress&)>& progress) {
+  using detail::Rng;
+  const fs::path out = fs::path(out_dir).lexically_normal();
+  auto error = [&](const std::string& why) { return Diagnostics{{out_dir, 0, 0, "", why}}; };
+  if (out.empty() || out.filename().empty()) return error("output folder needs a name");
+  std::error_code ec;
+  const bool exists = fs::exists(out, ec);
+  if (exists) {
+    if (!fs::is_directory(out, ec)) return error("exists and is not a folder");
+    if (!fs::is_empty(out, ec)) {
+      if (!replace) return error("exists and is not empty (--force replaces a previous render)");
+      if (!looksRendered(out))
+        return error("refusing to replace it: it is not a previous render (no scene.yaml and ground_truth.yaml)");
+    }
+  }
+  if (layout == MaskLayout::kPalette)
+    for (const auto& o : spec.objects)
+      if (o.id > 255)
+        return error("object id " + std::to_string(o.id) + " does not fit a palette mask (ids 1..255); use --mask-layout binary");
+  if (spec.cameras.empty()) return error("the spec has no cameras");
+
+  // everything goes into a sibling temporary folder, renamed into place at the end
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  if (ec) return error("cannot create the parent folder: " + ec.message());
+  const fs::path tmp = parent / ("." + out.filename().string() + ".render-tmp");
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp, ec);
+  if (ec) return error("cannot create " + tmp.string() + ": " + ec.message());
+  auto abandon = [&](Diagnostics errors) {
+    std::error_code ignored;
+    fs::remove_all(tmp, ignored);
+    return errors;
+  };
+  RenderSummary summary;
+  auto write = [&](const std::string& relative, const PngImage& image) -> Diagnostics {
+    const fs::path path = tmp / relative;
+    std::error_code e;
+    fs::create_directories(path.parent_path(), e);
+    if (e) return error("cannot create " + path.parent_path().string() + ": " + e.message());
+    Diagnostics d = writePng(path.string(), image);
+    if (d.empty()) summary.files.push_back(relative);
+    return d;
+  };
+
+  const auto palette = davisPalette();
+  for (std::size_t c = 0; c < spec.cameras.size(); ++c) {
+    const auto start = std::chrono::steady_clock::now();
+    const RenderCamera& cam = spec.cameras[c];
+    const std::string name = cam.model.name;
+    CleanView view = renderClean(spec, c);
+    const int W = view.width, H = view.height;
+    const std::size_t n = static_cast<std::size_t>(W) * H;
+
+    PngImage rgb{W, H, PngKind::kRgb8, std::vector<std::uint16_t>(view.rgb.begin(), view.rgb.end()), {}};
+    for (std::size_t f = 0; f < spec.frames.size(); ++f) {
+      const std::string& frame = spec.frames[f];
+      const auto depth = quantizeDepth(applyNoise(view, spec.noise, noiseSeed(spec.seed, c, f)), cam.depth_scale_m);
+      Diagnostics d = write(name + "/depth/" + frame + ".png", PngImage{W, H, PngKind::kGray16, depth, {}});
+      if (d.empty()) d = write(name + "/rgb/" + frame + ".png", rgb);
+      if (!d.empty()) return abandon(d);
+      // the scene is static: every frame has the same masks (SAM2 tracks them unchanged)
+      if (layout == MaskLayout::kPalette) {
+        PngImage mask{W, H, PngKind::kPalette8, std::vector<std::uint16_t>(view.ids.begin(), view.ids.end()), palette};
+        d = write(name + "/masks/" + frame + ".png", mask);
+      } else {
+        for (const auto& o : spec.objects) {
+          PngImage mask{W, H, PngKind::kGray8, std::vector<std::uint16_t>(n, 0), {}};
+          for (std::size_t i = 0; i < n; ++i)
+            if (view.ids[i] == o.id) mask.samples[i] = 255;
+          char id[16];
+          std::snprintf(id, sizeof id, "%03lld", o.id);
+          d = write(layout == MaskLayout::kBinary ? name + "/masks/" + frame + "/" + id + ".png"
+                                                  : name + "/masks/" + id + "/" + frame + ".png",
+                    mask);
+          if (!d.empty()) break;
+        }
+      }
+      if (!d.empty()) return abandon(d);
+    }
+    long long object_pixels = 0;
+    for (const auto& [id, count] : view.visible_pixels) object_pixels += count;
+    if (progress) {
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      progress({c, spec.cameras.size(), name, object_pixels, seconds});
+    }
+    summary.views.push_back(std::move(view));
+  }
+
+  // meshes beside the ground truth (object frame, scaled), so the truth is self-contained
+  std::map<long long, std::string> mesh_files;
+  for (const auto& o : spec.objects) {
+    if (o.shape != Shape::kMesh || !o.mesh) continue;
+    const std::string relative = "meshes/" + std::to_string(o.id) + "_" + o.name + ".obj";
+    fs::create_directories(tmp / "meshes", ec);
+    Diagnostics d = tangent::detail::writeTextFileAtomic((tmp / relative).string(), objText(o.mesh->mesh(), o.name));
+    if (!d.empty()) return abandon(d);
+    mesh_files[o.id] = relative;
+    summary.files.push_back(relative);
+  }
+  Diagnostics d = perception::saveSceneDescription(sceneDescription(spec), (tmp / "scene.yaml").string());
+  if (d.empty())
+    d = tangent::detail::writeTextFileAtomic((tmp / "ground_truth.yaml").string(),
+                                             writeGroundTruth(spec, summary.views, mesh_files));
+  if (!d.empty()) return abandon(d);
+  summary.files.push_back("scene.yaml");
+  summary.files.push_back("ground_truth.yaml");
+
+  if (fs::exists(out, ec)) {
+    fs::remove_all(out, ec);
+    if (ec) return abandon(error("cannot remove the previous render: " + ec.message()));
+  }
+  fs::rename(tmp, out, ec);
+  if (ec) return abandon(error("cannot move the render into place: " + ec.message()));
+  return summary;
+}
+
+}  // namespace tangent::render
