@@ -323,12 +323,6 @@ class QuickHull {
   std::vector<Frame> stack_;
 };
 
-int argmax(const Eigen::VectorXd& v) {
-  Eigen::Index i = 0;
-  v.maxCoeff(&i);
-  return static_cast<int>(i);
-}
-
 // points: centred. Finds the affine dimension (relative tolerance 1e-9 of the extent) and, for
 // solids, the hull; a failed build is retried with a coarser tolerance before giving up.
 Hull3 convexHull3d(const Matrix3Xd& points) {
@@ -354,15 +348,20 @@ Hull3 convexHull3d(const Matrix3Xd& points) {
   hull.dimension = 1;
   hull.line_direction = (points.col(i1) - points.col(i0)).normalized();
   const Vector3d& dir = hull.line_direction;
-  const Matrix3Xd rel = points.colwise() - points.col(i0);
-  const Eigen::VectorXd to_line = (rel - dir * (dir.transpose() * rel)).colwise().norm().transpose();
-  const int i2 = argmax(to_line);
-  if (to_line(i2) <= flat_tol) return hull;
+  // farthest from the line, then from the plane (plain loops: no N-sized temporaries)
+  auto farthest = [&](auto&& distance) {
+    std::pair<double, int> best_point{-1.0, 0};
+    for (int i = 0; i < static_cast<int>(points.cols()); ++i)
+      best_point = std::max(best_point, std::pair<double, int>{distance(points.col(i) - points.col(i0)), i});
+    return best_point;
+  };
+  const auto [d2, i2] = farthest([&](const Vector3d& r) { return (r - dir * dir.dot(r)).norm(); });
+  if (d2 <= flat_tol) return hull;
   hull.dimension = 2;
-  hull.plane_normal = dir.cross(rel.col(i2)).normalized();
-  const Eigen::VectorXd to_plane = (hull.plane_normal.transpose() * rel).cwiseAbs().transpose();
-  const int i3 = argmax(to_plane);
-  if (to_plane(i3) <= flat_tol) return hull;
+  hull.plane_normal = dir.cross(points.col(i2) - points.col(i0)).normalized();
+  const Vector3d& nrm = hull.plane_normal;
+  const auto [d3, i3] = farthest([&](const Vector3d& r) { return std::abs(nrm.dot(r)); });
+  if (d3 <= flat_tol) return hull;
   hull.dimension = 3;
   for (double eps_rel : {1e-12, 1e-9}) {
     Hull3 attempt = hull;
@@ -568,7 +567,8 @@ Matrix3d lineRotation(const Vector3d& direction) {
 
 // the covariance axes (right-handed), of centred points
 Matrix3d pcaRotation(const Matrix3Xd& centred) {
-  const Matrix3d covariance = centred * centred.transpose();
+  Matrix3d covariance = Matrix3d::Zero();
+  for (Eigen::Index i = 0; i < centred.cols(); ++i) covariance.noalias() += centred.col(i) * centred.col(i).transpose();
   Eigen::SelfAdjointEigenSolver<Matrix3d> solver(covariance);
   Matrix3d R = solver.eigenvectors();
   if (solver.info() != Eigen::Success || !R.allFinite()) return Matrix3d::Identity();
@@ -579,8 +579,12 @@ Matrix3d pcaRotation(const Matrix3Xd& centred) {
 // The box itself: extents of every point along R's columns (this is what makes containment hold),
 // then thickness, then margin.
 OrientedBox assembleBox(const Matrix3Xd& centred, const Vector3d& origin, const Matrix3d& R, double t, double margin) {
-  const Matrix3Xd q = R.transpose() * centred;
-  const Vector3d lo = q.rowwise().minCoeff(), hi = q.rowwise().maxCoeff();
+  Vector3d lo = Vector3d::Constant(kInf), hi = Vector3d::Constant(-kInf);
+  for (Eigen::Index i = 0; i < centred.cols(); ++i) {
+    const Vector3d q = R.transpose() * centred.col(i);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
   OrientedBox box;
   box.R_base_box = R;
   box.center_base = origin + R * (0.5 * (lo + hi));

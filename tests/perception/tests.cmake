@@ -10,3 +10,27 @@ tangent_add_test(perception_tests
 tangent_add_test(scene_golden_tests
   SOURCES golden/scene_golden_test.cpp
   LIBS tangent::perception tangent_render)
+
+# tangent scene as a user runs it: the bundled small scene, its output validated, and bad input
+set(TANGENT_BIN $<TARGET_FILE:tangent>)
+set(SCENE_SMALL ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_small)
+set(SCENE_WORK ${CMAKE_CURRENT_BINARY_DIR}/scene_cli)
+add_test(NAME cli.scene_small COMMAND ${TANGENT_BIN} scene ${SCENE_SMALL} -o ${SCENE_WORK}/small.yaml --report ${SCENE_WORK}/report)
+set_tests_properties(cli.scene_small PROPERTIES PASS_REGULAR_EXPRESSION
+  "box +2 +obstacle .*down to table.*2 views, 3 boxes.*wrote .*small.yaml.*wrote report .*2 overlays")
+add_test(NAME cli.scene_small_validates COMMAND ${TANGENT_BIN} validate ${SCENE_WORK}/small.yaml)
+set_tests_properties(cli.scene_small_validates PROPERTIES DEPENDS cli.scene_small PASS_REGULAR_EXPRESSION "^ok")
+add_test(NAME cli.scene_help COMMAND ${TANGENT_BIN} scene --help)
+set_tests_properties(cli.scene_help PROPERTIES PASS_REGULAR_EXPRESSION "Usage: tangent scene.*--report")
+# each case: copy the scene, break one thing, expect a one-line error naming the file and no output
+function(scene_bad name breakage expect)
+  add_test(NAME cli.scene_bad_${name} COMMAND sh -c
+    "rm -rf '${SCENE_WORK}/${name}' && mkdir -p '${SCENE_WORK}' && cp -r '${SCENE_SMALL}' '${SCENE_WORK}/${name}' && cd '${SCENE_WORK}/${name}' && ${breakage} && '${TANGENT_BIN}' scene . -o out.yaml 2>&1; test $? -eq 1 && test ! -e out.yaml")
+  set_tests_properties(cli.scene_bad_${name} PROPERTIES PASS_REGULAR_EXPRESSION "tangent: error: [^\n]*${expect}[^\n]*\n$")
+endfunction()
+scene_bad(missing_depth "rm left/depth/000000.png" "left/depth/000000.png")
+scene_bad(corrupt_mask "head -c 100 ${SCENE_SMALL}/left/masks/000000.png > left/masks/000000.png" "left/masks/000000.png")
+scene_bad(size_mismatch "cp ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_3cam/left/masks/000000.png left/masks/000000.png" "left/masks/000000.png")
+scene_bad(nan_K "sed -i '0,/K: \\[/s/K: \\[[0-9.]*/K: [.nan/' scene.yaml" "scene.yaml:[0-9]+:[0-9]+: cameras.0..K")
+scene_bad(bad_rotation "sed -i '0,/T_base_camera: \\[\\[/s/T_base_camera: \\[\\[/T_base_camera: [[2, /' scene.yaml" "scene.yaml:[0-9]+:[0-9]+: cameras.0..T_base_camera")
+scene_bad(no_frames "sed -i 's/^frames:.*/frames: []/' scene.yaml" "scene.yaml")
