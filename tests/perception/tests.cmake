@@ -34,3 +34,10 @@ scene_bad(size_mismatch "cp ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_3cam/left
 scene_bad(nan_K "sed -i '0,/K: \\[/s/K: \\[[0-9.]*/K: [.nan/' scene.yaml" "scene.yaml:[0-9]+:[0-9]+: cameras.0..K")
 scene_bad(bad_rotation "sed -i '0,/T_base_camera: \\[\\[/s/T_base_camera: \\[\\[/T_base_camera: [[2, /' scene.yaml" "scene.yaml:[0-9]+:[0-9]+: cameras.0..T_base_camera")
 scene_bad(no_frames "sed -i 's/^frames:.*/frames: []/' scene.yaml" "scene.yaml")
+# every bundled scene file, render spec, ground truth and golden constraint set is valid
+add_test(NAME cli.validate_scenes COMMAND ${TANGENT_BIN} validate
+  ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_3cam ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_small
+  ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_3cam.render.yaml ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_small.render.yaml
+  ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_3cam/ground_truth.yaml ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_small/ground_truth.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenes/tabletop_3cam.yaml ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenes/tabletop_small.yaml)
+set_tests_properties(cli.validate_scenes PROPERTIES PASS_REGULAR_EXPRESSION "^ok\n$")

@@ -7,6 +7,7 @@
 #include "tangent/constraints/filter_config.hpp"
 #include "tangent/constraints/detail/yaml_reader.hpp"
 #include "tangent/perception/scene_description.hpp"
+#include "tangent/render/render.hpp"
 
 namespace tangent::tools {
 namespace {
@@ -91,6 +92,12 @@ Diagnostics validateFile(const std::string& path_in, std::string* kind) {
   } else if (format == perception::kSceneFormat) {
     auto r = perception::parseSceneDescription(*text, path);
     if (!r) return r.errors();
+  } else if (format == render::kRenderFormat) {
+    auto r = render::parseRenderSpec(*text, path);
+    if (!r) return r.errors();
+  } else if (format == render::kTruthFormat) {
+    auto r = render::parseGroundTruth(*text, path);
+    if (!r) return r.errors();
   } else if (format == "tangent/camera" || intrinsics_like) {
     const auto r = calib::parseIntrinsics(*text, path);
     if (const auto* e = std::get_if<calib::FileError>(&r))
@@ -99,7 +106,7 @@ Diagnostics validateFile(const std::string& path_in, std::string* kind) {
     return {{path, lineOf(*text, "format"), 1, "format",
              "unknown format '" + format +
                  "' (expected one of tangent/scene, tangent/constraints, tangent/spheres, "
-                 "tangent/robot, tangent/filter, tangent/camera)"}};
+                 "tangent/robot, tangent/filter, tangent/camera, tangent/render, tangent/render-truth)"}};
   }
   return {};
 }
