@@ -2,7 +2,10 @@
 
 #include <filesystem>
 
+#include "tangent/calib/board.hpp"
 #include "tangent/calib/camera_io.hpp"
+#include "tangent/calib/handeye.hpp"
+#include "tangent/calib/poses.hpp"
 #include "tangent/constraints.hpp"
 #include "tangent/constraints/filter_config.hpp"
 #include "tangent/constraints/detail/yaml_reader.hpp"
@@ -98,6 +101,20 @@ Diagnostics validateFile(const std::string& path_in, std::string* kind) {
   } else if (format == render::kTruthFormat) {
     auto r = render::parseGroundTruth(*text, path);
     if (!r) return r.errors();
+  } else if (format == "tangent/board" || format == "tangent/poses" || format == "tangent/handeye") {
+    const calib::FileError* e = nullptr;
+    const auto board = format == "tangent/board" ? calib::parseBoardSpec(*text, path)
+                                                 : std::variant<calib::BoardSpec, calib::FileError>(calib::BoardSpec{});
+    const auto poses = format == "tangent/poses" ? calib::parsePoses(*text, path)
+                                                 : std::variant<std::vector<calib::RobotPose>, calib::FileError>(
+                                                       std::vector<calib::RobotPose>{});
+    const auto handeye = format == "tangent/handeye"
+                             ? calib::parseHandEye(*text, path)
+                             : std::variant<calib::HandEyeCalibration, calib::FileError>(calib::HandEyeCalibration{});
+    if (!e) e = std::get_if<calib::FileError>(&board);
+    if (!e) e = std::get_if<calib::FileError>(&poses);
+    if (!e) e = std::get_if<calib::FileError>(&handeye);
+    if (e) return {{e->file, e->line, e->column, e->key, e->message}};
   } else if (format == "tangent/camera" || intrinsics_like) {
     const auto r = calib::parseIntrinsics(*text, path);
     if (const auto* e = std::get_if<calib::FileError>(&r))
@@ -106,7 +123,8 @@ Diagnostics validateFile(const std::string& path_in, std::string* kind) {
     return {{path, lineOf(*text, "format"), 1, "format",
              "unknown format '" + format +
                  "' (expected one of tangent/scene, tangent/constraints, tangent/spheres, "
-                 "tangent/robot, tangent/filter, tangent/camera, tangent/render, tangent/render-truth)"}};
+                 "tangent/robot, tangent/filter, tangent/camera, tangent/board, tangent/poses, tangent/handeye, tangent/render, "
+                 "tangent/render-truth)"}};
   }
   return {};
 }

@@ -1,0 +1,232 @@
+#include "tangent/calib/intrinsics.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <algorithm>
+#include <random>
+
+#include "calib_fixture.hpp"
+#include "tangent/calib/synthetic.hpp"
+
+namespace tangent::calib {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::charuco;
+using testing::chessboard;
+using testing::trueCamera;
+
+struct Rendered {
+  std::vector<BoardDetection> detections;
+  double true_error_rms_px = 0;  // detected corners vs the true projections
+};
+
+// renders `count` noisy, blurred, unevenly lit views and detects the board in each
+Rendered renderAndDetect(const BoardSpec& board, int count, unsigned seed) {
+  const CameraModel cam = trueCamera();
+  std::mt19937 rng(seed);
+  const auto poses = sampleBoardViews(board, cam, count, 0.35, 0.75, 45 * M_PI / 180, 5, rng);
+  EXPECT_EQ(static_cast<int>(poses.size()), count);
+  const BoardTexture tex(board);
+  Rendered out;
+  double sum = 0;
+  int n = 0;
+  std::uniform_real_distribution<double> uni(0, 1);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    SyntheticOptions o;
+    o.noise_sigma = 2.0;
+    o.blur_sigma_px = 0.5 + 0.4 * uni(rng);
+    o.light_gradient = 0.5 * uni(rng);
+    o.light_angle_rad = 2 * M_PI * uni(rng);
+    o.seed = seed * 100 + static_cast<unsigned>(i);
+    const Image8 img = renderBoardView(tex, cam, poses[i], o);
+    auto d = detectBoard(board, img, DetectOptions{}, "view" + std::to_string(i));
+    EXPECT_TRUE(d.ok) << d.image << ": " << d.reason;
+    const auto truth = projectCorners(board, cam, poses[i]);
+    for (std::size_t k = 0; k < d.ids.size(); ++k) {
+      const double e2 = (d.corners_px[k] - *truth[static_cast<std::size_t>(d.ids[k])]).squaredNorm();
+      sum += e2;
+      ++n;
+    }
+    out.detections.push_back(std::move(d));
+  }
+  out.true_error_rms_px = n ? std::sqrt(sum / n) : 0;
+  return out;
+}
+
+void expectWithinHalfPercent(const CameraModel& got) {
+  const CameraModel truth = trueCamera();
+  EXPECT_LT(std::abs(got.fx() / truth.fx() - 1), 0.005) << got.fx();
+  EXPECT_LT(std::abs(got.fy() / truth.fy() - 1), 0.005) << got.fy();
+  EXPECT_LT(std::abs(got.cx() / truth.cx() - 1), 0.005) << got.cx();
+  EXPECT_LT(std::abs(got.cy() / truth.cy() - 1), 0.005) << got.cy();
+}
+
+TEST(Intrinsics, CharucoRecoversKWithinHalfPercentFromNoisyImages) {
+  const BoardSpec board = charuco();
+  const Rendered r = renderAndDetect(board, 18, 11);
+  auto result = calibrateIntrinsics(board, r.detections, IntrinsicsOptions{}, "views");
+  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
+  const auto& cal = std::get<IntrinsicsResult>(result);
+  const CameraModel truth = trueCamera();
+  std::printf("charuco: fx %.3f (%.4f%%) fy %.3f (%.4f%%) cx %.3f (%.4f%%) cy %.3f (%.4f%%) rms %.4f px, "
+              "true corner error %.4f px\n",
+              cal.camera.fx(), 100 * (cal.camera.fx() / truth.fx() - 1), cal.camera.fy(),
+              100 * (cal.camera.fy() / truth.fy() - 1), cal.camera.cx(), 100 * (cal.camera.cx() / truth.cx() - 1),
+              cal.camera.cy(), 100 * (cal.camera.cy() / truth.cy() - 1), cal.rms_px, r.true_error_rms_px);
+  expectWithinHalfPercent(cal.camera);
+  EXPECT_EQ(cal.views.size(), 18u);
+  // the residual left after the fit is the detection error minus what the fit absorbs
+  EXPECT_GT(cal.rms_px, 0.6 * r.true_error_rms_px);
+  EXPECT_LT(cal.rms_px, 1.1 * r.true_error_rms_px);
+}
+
+TEST(Intrinsics, ChessboardRecoversKWithinHalfPercentFromNoisyImages) {
+  const BoardSpec board = chessboard();
+  const Rendered r = renderAndDetect(board, 16, 12);
+  auto result = calibrateIntrinsics(board, r.detections, IntrinsicsOptions{}, "views");
+  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
+  const auto& cal = std::get<IntrinsicsResult>(result);
+  std::printf("chessboard: fx %.3f fy %.3f cx %.3f cy %.3f rms %.4f px, true corner error %.4f px\n", cal.camera.fx(),
+              cal.camera.fy(), cal.camera.cx(), cal.camera.cy(), cal.rms_px, r.true_error_rms_px);
+  expectWithinHalfPercent(cal.camera);
+  EXPECT_GT(cal.rms_px, 0.6 * r.true_error_rms_px);
+  EXPECT_LT(cal.rms_px, 1.1 * r.true_error_rms_px);
+}
+
+// With exact corners plus Gaussian noise of sigma px per coordinate, the reported RMS (OpenCV's
+// 2D definition) must come out near sigma * sqrt(2), less the share the fit absorbs.
+TEST(Intrinsics, ReportedRmsMatchesInjectedCornerNoise) {
+  const BoardSpec board = charuco();
+  const CameraModel cam = trueCamera();
+  std::mt19937 rng(41);
+  const auto poses = sampleBoardViews(board, cam, 20, 0.35, 0.75, 45 * M_PI / 180, 5, rng);
+  for (double sigma : {0.1, 0.5}) {
+    std::normal_distribution<double> noise(0.0, sigma);
+    std::vector<BoardDetection> views;
+    int points = 0;
+    for (const auto& T : poses) {
+      BoardDetection d;
+      d.ok = true;
+      d.width = cam.width;
+      d.height = cam.height;
+      const auto truth = projectCorners(board, cam, T);
+      for (int id = 0; id < board.cornerCount(); ++id) {
+        d.ids.push_back(id);
+        d.corners_px.push_back(*truth[static_cast<std::size_t>(id)] + Eigen::Vector2d(noise(rng), noise(rng)));
+      }
+      points += board.cornerCount();
+      views.push_back(d);
+    }
+    auto result = calibrateIntrinsics(board, views, IntrinsicsOptions{}, "views");
+    ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result));
+    const auto& cal = std::get<IntrinsicsResult>(result);
+    // 2 residuals per point, 9 intrinsics + 6 per view fitted
+    const double expected = sigma * std::sqrt(2.0) * std::sqrt(1.0 - (9.0 + 6.0 * 20) / (2.0 * points));
+    std::printf("injected %.2f px per axis: reported RMS %.4f px, expected %.4f px\n", sigma, cal.rms_px, expected);
+    EXPECT_NEAR(cal.rms_px, expected, 0.05 * expected);
+    if (sigma < 0.2) expectWithinHalfPercent(cal.camera);
+    double per_view = 0;
+    for (const auto& v : cal.views) per_view += v.rms_px * v.rms_px * v.corners;
+    EXPECT_NEAR(std::sqrt(per_view / points), cal.rms_px, 1e-6);
+  }
+}
+
+TEST(Intrinsics, TooFewViewsSaysHowManyAreNeededAndFound) {
+  std::vector<BoardDetection> views(6);
+  views[0].ok = views[1].ok = true;
+  auto r = calibrateIntrinsics(charuco(), views, IntrinsicsOptions{}, "/data/imgs");
+  ASSERT_TRUE(std::holds_alternative<FileError>(r));
+  EXPECT_EQ(std::get<FileError>(r).str(), "/data/imgs:0:0: need at least 5 usable board views, found 2");
+}
+
+TEST(Intrinsics, MixedImageSizesAreRefused) {
+  const BoardSpec board = charuco();
+  const CameraModel cam = trueCamera();
+  std::mt19937 rng(2);
+  std::vector<BoardDetection> views;
+  for (const auto& T : sampleBoardViews(board, cam, 5, 0.4, 0.6, 0.5, 5, rng)) {
+    BoardDetection d;
+    d.ok = true;
+    d.width = 640;
+    d.height = 480;
+    d.image = "v" + std::to_string(views.size());
+    for (int id = 0; id < board.cornerCount(); ++id) {
+      d.ids.push_back(id);
+      d.corners_px.push_back(*projectCorners(board, cam, T)[static_cast<std::size_t>(id)]);
+    }
+    views.push_back(d);
+  }
+  views[3].width = 1280;
+  auto r = calibrateIntrinsics(board, views, IntrinsicsOptions{}, "imgs");
+  ASSERT_TRUE(std::holds_alternative<FileError>(r));
+  EXPECT_EQ(std::get<FileError>(r).str(), "v3:0:0: image is 1280x480, the others are 640x480");
+}
+
+TEST(Intrinsics, NonFiniteCornersAreRefused) {
+  const BoardSpec board = charuco();
+  const CameraModel cam = trueCamera();
+  std::mt19937 rng(2);
+  std::vector<BoardDetection> views;
+  for (const auto& T : sampleBoardViews(board, cam, 6, 0.4, 0.6, 0.5, 5, rng)) {
+    BoardDetection d;
+    d.ok = true;
+    d.width = 640;
+    d.height = 480;
+    d.image = "v" + std::to_string(views.size());
+    for (int id = 0; id < board.cornerCount(); ++id) {
+      d.ids.push_back(id);
+      d.corners_px.push_back(*projectCorners(board, cam, T)[static_cast<std::size_t>(id)]);
+    }
+    views.push_back(d);
+  }
+  Eigen::Isometry3d T;
+  double rms = 0;
+  EXPECT_TRUE(boardPose(board, cam, views[4], &T, &rms));
+  views[4].corners_px[7].y() = std::nan("");
+  EXPECT_FALSE(boardPose(board, cam, views[4], &T, &rms));
+  auto r = calibrateIntrinsics(board, views, IntrinsicsOptions{}, "imgs");
+  ASSERT_TRUE(std::holds_alternative<FileError>(r));
+  EXPECT_EQ(std::get<FileError>(r).str(), "v4:0:0: corner 7 is not finite or has an id outside the board");
+  CameraModel nan_camera = cam;
+  nan_camera.K(0, 2) = std::nan("");
+  EXPECT_FALSE(boardPose(board, nan_camera, views[0], &T, &rms));
+}
+
+TEST(Intrinsics, CoveragePictureMarksTheCorners) {
+  BoardDetection d;
+  d.ok = true;
+  d.corners_px = {{100, 50}, {600, 400}};
+  BoardDetection skipped;
+  skipped.corners_px = {{300, 300}};
+  const Image8 img = coveragePicture(640, 480, {d, skipped});
+  EXPECT_EQ(img.channels, 3);
+  // background and grid are dark grey; corners are saturated colours
+  auto bright = [&](int x, int y) { return std::max({img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2)}) > 150; };
+  EXPECT_TRUE(bright(100, 50));
+  EXPECT_TRUE(bright(600, 400));
+  EXPECT_FALSE(bright(300, 300));  // refused views are not drawn
+  EXPECT_FALSE(bright(20, 20));
+}
+
+TEST(Intrinsics, BoardPoseFromADetection) {
+  const BoardSpec board = charuco();
+  const CameraModel cam = trueCamera();
+  std::mt19937 rng(6);
+  const auto T = sampleBoardViews(board, cam, 1, 0.5, 0.5, 0.5, 5, rng).at(0);
+  const auto d = detectBoard(board, renderBoardView(BoardTexture(board), cam, T, SyntheticOptions{}), {});
+  Eigen::Isometry3d got;
+  double rms = 0;
+  ASSERT_TRUE(boardPose(board, cam, d, &got, &rms));
+  EXPECT_LT((got.translation() - T.translation()).norm(), 0.0005);
+  EXPECT_LT(Eigen::AngleAxisd(got.linear().transpose() * T.linear()).angle(), 0.001);
+  EXPECT_LT(rms, 0.1);
+  BoardDetection none;
+  EXPECT_FALSE(boardPose(board, cam, none, &got, &rms));
+}
+
+}  // namespace
+}  // namespace tangent::calib

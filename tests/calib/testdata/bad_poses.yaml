@@ -1,0 +1,5 @@
+format: tangent/poses
+version: 1
+poses:
+  - image: 000.png
+    T_base_gripper: [[1, 0, 0, 0.5], [0, 1, 0, 0], [0, 0, 1, nan], [0, 0, 0, 1]]
