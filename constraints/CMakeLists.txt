@@ -16,5 +16,8 @@ tangent_add_library(constraints
     src/rows.cpp
     src/atacom_filter.cpp
     src/filter_config.cpp
+    src/cartesian_policy.cpp
+    src/policy_runner.cpp
+    src/srdf.cpp
   PUBLIC Eigen3::Eigen yaml-cpp
   PRIVATE urdfdom::urdfdom_model assimp::assimp Threads::Threads)

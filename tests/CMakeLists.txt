@@ -29,6 +29,9 @@ if(TANGENT_BUILD_TESTS)
       constraints/atacom_test.cpp
       constraints/rows_test.cpp
       constraints/atacom_filter_test.cpp
+      constraints/cartesian_policy_test.cpp
+      constraints/policy_runner_test.cpp
+      constraints/srdf_test.cpp
     LIBS tangent::constraints urdfdom::urdfdom_model orocos-kdl)
 
   # its own binary: it replaces the global operator new
@@ -127,7 +130,6 @@ if(TANGENT_BUILD_TESTS)
     --q0 "0.3291,1.416,0.5264,-0.5442,-0.7982,0.6595,-0.2795" --actions ${PROJECT_SOURCE_DIR}/data/replay/iiwa14_strikes.csv)
   add_test(NAME cli.replay_fr3 COMMAND ${TANGENT_BIN} filter replay ${FR3_REPLAY}
     --actions ${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv -o ${CMAKE_CURRENT_BINARY_DIR}/replay_fr3.csv)
-  set_tests_properties(cli.replay_fr3 PROPERTIES PASS_REGULAR_EXPRESSION "steps: 357.*violating steps \\(k > 0\\): 0\n")
   add_test(NAME cli.replay_fr3_unsafe COMMAND ${TANGENT_BIN} filter replay ${FR3_REPLAY} --unsafe
     --actions ${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv -o ${CMAKE_CURRENT_BINARY_DIR}/replay_fr3_unsafe.csv)
   set_tests_properties(cli.replay_fr3_unsafe PROPERTIES PASS_REGULAR_EXPRESSION "violating steps \\(k > 0\\): [1-9]")
@@ -137,7 +139,29 @@ if(TANGENT_BUILD_TESTS)
   set_tests_properties(cli.replay_iiwa14_1kHz PROPERTIES PASS_REGULAR_EXPRESSION "at 1000 Hz.*violating steps \\(k > 0\\): 0\n")
   add_test(NAME cli.replay_iiwa14_unsafe COMMAND ${TANGENT_BIN} filter replay ${IIWA_REPLAY} --unsafe -o ${CMAKE_CURRENT_BINARY_DIR}/replay_iiwa_unsafe.csv)
   set_tests_properties(cli.replay_iiwa14_unsafe PROPERTIES PASS_REGULAR_EXPRESSION "violating steps \\(k > 0\\): [1-9]")
+  # the policy runner: 15 Hz chunks of 10 with 8 executed, linearly interpolated, at 60 Hz and 1 kHz
+  add_test(NAME cli.replay_fr3_chunks COMMAND ${TANGENT_BIN} filter replay ${FR3_REPLAY} --policy-rate 15 --chunk 10
+    --execute 8 --interpolate linear --actions ${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv -o ${CMAKE_CURRENT_BINARY_DIR}/replay_fr3_chunks.csv)
+  set_tests_properties(cli.replay_fr3_chunks PROPERTIES PASS_REGULAR_EXPRESSION
+    "policy: 15 Hz, 12 chunks of 10 \\(8 executed\\), linear\nsteps: 360\n.*violating steps \\(k > 0\\): 0\n")
+  add_test(NAME cli.replay_fr3_chunks_1kHz COMMAND ${TANGENT_BIN} filter replay ${FR3_REPLAY} --policy-rate 15 --chunk 10
+    --execute 8 --rate 1000 --actions ${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv -o ${CMAKE_CURRENT_BINARY_DIR}/replay_fr3_chunks_1k.csv)
+  set_tests_properties(cli.replay_fr3_chunks_1kHz PROPERTIES PASS_REGULAR_EXPRESSION
+    "at 1000 Hz\npolicy: 15 Hz, 12 chunks of 10 \\(8 executed\\), zoh\nsteps: 6000\n.*violating steps \\(k > 0\\): 0\n")
+  # the summary names the rows touched most often (the FR3 pushes its hand into the table)
+  set_tests_properties(cli.replay_fr3 PROPERTIES PASS_REGULAR_EXPRESSION
+    "steps: 357.*violating steps \\(k > 0\\): 0\n.*touching rows: [1-9][0-9]* of 699\n  [0-9]+ steps  [a-z_]+ .*plane table: fr3_hand sphere")
+  # self-collision pairs from the real FR3 SRDF (tests/constraints/testdata/pick_fr3_srdf.yaml)
+  add_test(NAME cli.replay_fr3_srdf COMMAND ${TANGENT_BIN} filter replay --robot ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml
+    --constraints ${PROJECT_SOURCE_DIR}/data/replay/fr3_tabletop.yaml --config ${CMAKE_CURRENT_SOURCE_DIR}/constraints/testdata/pick_fr3_srdf.yaml
+    --q0 "0,-0.785,0,-2.356,0,1.571,0.785" --actions ${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv -o ${CMAKE_CURRENT_BINARY_DIR}/replay_fr3_srdf.csv)
+  # the 327 joint, workspace, plane and box rows as before, plus 590 sphere pairs of the 20 link pairs
+  set_tests_properties(cli.replay_fr3_srdf PROPERTIES PASS_REGULAR_EXPRESSION
+    "violating steps \\(k > 0\\): 0\n.*touching rows: [0-9]+ of 917\n")
   string(REPLACE ";" " " FR3_REPLAY_SH "${FR3_REPLAY}")
+  add_test(NAME cli.replay_bad_execute COMMAND sh -c
+    "'${TANGENT_BIN}' filter replay ${FR3_REPLAY_SH} --chunk 4 --execute 6 --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/bad_execute.csv' 2>&1; test $? -eq 1 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/bad_execute.csv'")
+  set_tests_properties(cli.replay_bad_execute PROPERTIES PASS_REGULAR_EXPRESSION "tangent: error: --execute 6 is more than the chunk of 4")
   foreach(bad columns:3:expected\ 8\ columns number:3:column\ 4 nan:3:not\ finite unsorted:4:is\ not\ after header:1:header\ has\ 2)
     string(REPLACE ":" ";" parts "${bad}")
     list(GET parts 0 name)

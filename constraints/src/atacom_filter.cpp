@@ -44,6 +44,17 @@ AtacomFilter::AtacomFilter(RowSet rows, FilterConfig config)
   dq_corr_.setZero(n);
   dq_tan_.setZero(n);
   previous_.setZero(n);
+  touching_.reserve(static_cast<std::size_t>(m));
+}
+
+FilterStep AtacomFilter::reject(Eigen::Ref<Eigen::VectorXd> dq_safe) {
+  FilterStep out;
+  if (dq_safe.size() == rows_.dof()) dq_safe.setZero();
+  previous_.setZero();
+  touching_.clear();
+  out.status = FilterStatus::kInvalid;
+  out.scale = 0;
+  return out;
 }
 
 FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq_policy,
@@ -53,11 +64,7 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
   // NaN/Inf anywhere in the inputs: zero velocity, never propagate (atacom.md §7)
   if (q.size() != n || dq_policy.size() != n || dq_safe.size() != n || !q.allFinite() || !dq_policy.allFinite() ||
       !std::isfinite(now) || !std::isfinite(action_time) || !std::isfinite(state_time)) {
-    if (dq_safe.size() == n) dq_safe.setZero();
-    previous_.setZero();
-    out.status = FilterStatus::kInvalid;
-    out.scale = 0;
-    return out;
+    return reject(dq_safe);
   }
   // stale input: the action becomes a brake ramp toward zero within the deceleration limit, and
   // still goes through the filter so the constraints keep holding while stopping
@@ -73,16 +80,33 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
   }
   rows_.evaluate(q, k_, J_, psi_);
   if (!k_.allFinite() || !J_.allFinite() || !psi_.allFinite()) {
-    dq_safe.setZero();
-    previous_.setZero();
-    out.status = FilterStatus::kInvalid;
-    out.scale = 0;
-    return out;
+    return reject(dq_safe);
   }
   Eigen::Index arg = 0;
   out.k_max = m ? k_.maxCoeff(&arg) : -std::numeric_limits<double>::infinity();
   out.k_max_row = m ? static_cast<int>(arg) : -1;
-  out.touching = static_cast<int>((k_.array() > -config_.atacom.tau).count());
+  // touching rows (k > -τ): all of them in row order, and the closest kCapacity in the status,
+  // kept sorted by insertion (the list is short; no allocation either way)
+  touching_.clear();
+  auto& listed = out.touching_rows;
+  for (int i = 0; i < m; ++i) {
+    if (!(k_[i] > -config_.atacom.tau)) continue;
+    touching_.push_back(i);
+    int at = listed.count;
+    if (at == TouchingRows::kCapacity) {
+      if (!(k_[i] > listed.k[at - 1])) continue;
+      --at;  // the smallest listed entry drops out
+    } else {
+      ++listed.count;
+    }
+    for (; at > 0 && listed.k[at - 1] < k_[i]; --at) {
+      listed.row[at] = listed.row[at - 1];
+      listed.k[at] = listed.k[at - 1];
+    }
+    listed.row[at] = i;
+    listed.k[at] = k_[i];
+  }
+  out.touching = static_cast<int>(touching_.size());
 
   core_.solve(k_, J_, psi_, config_.v_max, beta_, u_rfm_, config_.atacom, u_aux_, u_tan_);
   const int saturated = saturate(u_aux_, u_tan_, u_);
@@ -123,11 +147,7 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
     dq_ = dq_corr_ + s * dq_tan_;
   }
   if (!dq_.allFinite()) {  // cannot happen with finite inputs; kept as the last line of defence
-    dq_safe.setZero();
-    previous_.setZero();
-    out.status = FilterStatus::kInvalid;
-    out.scale = 0;
-    return out;
+    return reject(dq_safe);
   }
   dq_safe = dq_;
   previous_ = dq_;

@@ -1,6 +1,10 @@
 #include "tangent/constraints/filter_config.hpp"
 
+#include <filesystem>
+#include <set>
+
 #include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/constraints/srdf.hpp"
 
 namespace tangent::constraints {
 
@@ -65,7 +69,16 @@ Result<FilterFile> parseFilterFile(const std::string& text, const std::string& f
   if (auto sc = r.optional(*root, "self_collision"); sc.present() && r.expectMap(sc)) {
     if (auto n = r.optional(sc, "margin"); n.present())
       if (auto v = r.nonNegative(n)) f.rows.self_collision_margin_m = *v;
-    for (const auto& pair : r.items(r.required(sc, "pairs"))) {
+    // an SRDF (relative to this file) derives the pairs; explicit pairs are added to those
+    const YamlNode srdf = r.optional(sc, "srdf");
+    if (srdf.present())
+      if (auto v = r.string(srdf)) {
+        const std::filesystem::path path(*v);
+        f.self_collision_srdf =
+            path.is_absolute() ? *v : (std::filesystem::path(filename).parent_path() / path).lexically_normal().string();
+      }
+    const YamlNode pairs = srdf.present() ? r.optional(sc, "pairs") : r.required(sc, "pairs");
+    for (const auto& pair : pairs.present() ? r.items(pairs) : std::vector<YamlNode>{}) {
       if (auto v = r.strings(pair)) {
         if (v->size() != 2) {
           r.error(pair, "a pair is two link names");
@@ -105,6 +118,21 @@ Result<FilterFile> parseFilterFile(const std::string& text, const std::string& f
 }
 
 Result<FilterFile> readFilterFile(const std::string& path) { return detail::parseFile(path, parseFilterFile); }
+
+Result<RowSetOptions> rowOptions(const FilterFile& file, const RobotModel& model, const SphereCover& cover) {
+  RowSetOptions options = file.rows;
+  if (file.self_collision_srdf.empty()) return options;
+  auto srdf = readSrdf(file.self_collision_srdf);
+  if (!srdf) return srdf.errors();
+  auto derived = selfCollisionPairs(model, cover, *srdf);
+  if (!derived) return derived.errors();
+  // explicit pairs first, then the derived ones not already listed (in either order)
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const auto& [a, b] : options.self_collision_pairs) seen.emplace(std::min(a, b), std::max(a, b));
+  for (const auto& [a, b] : *derived)
+    if (seen.emplace(std::min(a, b), std::max(a, b)).second) options.self_collision_pairs.emplace_back(a, b);
+  return options;
+}
 
 FilterConfig makeConfig(const FilterFile& file, const RobotModel& model, double rate_hz) {
   FilterConfig c = file.filter;

@@ -135,10 +135,25 @@ Result<RowSet> RowSet::build(const RobotModel& model, const SphereCover& cover, 
     info.object = p.name;
     rs.info_.push_back(info);
   }
+  for (const auto& link : model.links()) rs.link_names_.push_back(link.name);
   rs.x_.assign(rs.spheres_.size(), Eigen::Vector3d::Zero());
   rs.J_x_.assign(rs.spheres_.size(), Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n));
   rs.J_point_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n);
   return rs;
+}
+
+std::string RowSet::describe(int row) const {
+  if (row < 0 || row >= rows()) return "row " + std::to_string(row) + " (none)";
+  const RowInfo& r = info_[static_cast<std::size_t>(row)];
+  auto sphere = [&](int link, int s) { return linkName(link) + " sphere " + std::to_string(s); };
+  switch (r.type) {
+    case RowType::kJointLimit: return std::string("joint_limit ") + r.object;
+    case RowType::kSelfCollision:
+      return "self_collision " + sphere(r.link, r.sphere) + " / " + sphere(r.other_link, r.other_sphere);
+    case RowType::kLinkPoint: return "link_point " + r.object + " (" + linkName(r.link) + ")";
+    case RowType::kWorkspace: return r.object + ": " + sphere(r.link, r.sphere);  // "workspace -x: ..."
+    default: return std::string(toString(r.type)) + " " + r.object + ": " + sphere(r.link, r.sphere);
+  }
 }
 
 void RowSet::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> k,

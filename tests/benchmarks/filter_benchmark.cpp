@@ -83,6 +83,7 @@ double maxOf(const std::vector<double>& v) { return *std::max_element(v.begin(),
 BENCHMARK_CAPTURE(BM_FilterStep, airhockey_iiwa14, std::string("airhockey_iiwa14"))->ComputeStatistics("max", maxOf);
 BENCHMARK_CAPTURE(BM_DenseForm, airhockey_iiwa14, std::string("airhockey_iiwa14"))->ComputeStatistics("max", maxOf);
 BENCHMARK_CAPTURE(BM_FilterStep, pick_fr3, std::string("pick_fr3"))->ComputeStatistics("max", maxOf);
-BENCHMARK_CAPTURE(BM_DenseForm, pick_fr3, std::string("pick_fr3"))->ComputeStatistics("max", maxOf)->Iterations(20);
+// ~2 s per dense step at 819 rows (an SVD of an 819 x 826 matrix): a few iterations suffice
+BENCHMARK_CAPTURE(BM_DenseForm, pick_fr3, std::string("pick_fr3"))->ComputeStatistics("max", maxOf)->Iterations(5);
 
 BENCHMARK_MAIN();

@@ -4,6 +4,7 @@
 #include "tangent/constraints/atacom.hpp"
 
 #include "../common/dense_atacom.hpp"
+#include "../common/scenarios.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,6 +17,7 @@ namespace {
 
 using tangent::testing::Dense;
 using tangent::testing::denseAtacom;
+using namespace tangent::testing;
 
 int trials() {
   const char* env = std::getenv("TANGENT_ATACOM_TRIALS");
@@ -79,6 +81,142 @@ TEST(Atacom, FastFormAgreesWithTheDenseForm) {
               "worst error against long double: fast %.3g, dense %.3g\n",
               worst, ill_conditioned, worst_fast_ill, worst_dense_ill);
   RecordProperty("worst_relative_error", std::to_string(worst));
+}
+
+// The hard cases, each forced in every trial of its kind rather than left to chance: rows exactly
+// at the tolerance (k = -τ, the kink of μ = max(-k, τ), and its floating-point neighbours), more
+// touching rows than joints, rank-deficient Jacobians, and the real arms' row Jacobians at their
+// singular configurations. Same acceptance as above: 1e-7 against the dense form where cond(S) <=
+// 1e5, else 1e-4 against the dense form in long double.
+struct Agreement {
+  double worst = 0, worst_ill = 0, worst_fast_vs_ld = 0;
+  int trials = 0, ill = 0, dense_off = 0;
+};
+
+void compare(const Eigen::VectorXd& k, const Eigen::MatrixXd& J, const Eigen::VectorXd& psi, const Eigen::VectorXd& v_max,
+             const Eigen::VectorXd& beta, const Eigen::VectorXd& u_rfm, const AtacomParams& p, Agreement* a,
+             const std::string& what) {
+  const int n = static_cast<int>(J.cols()), m = static_cast<int>(J.rows());
+  AtacomCore core(n, m);
+  Eigen::VectorXd ua(n), ut(n);
+  core.solve(k, J, psi, v_max, beta, u_rfm, p, ua, ut);
+  ASSERT_TRUE(ua.allFinite() && ut.allFinite()) << what;
+  ASSERT_GE(core.sigmaMin(), 1 - 1e-9) << what;
+  auto rel = [](const Eigen::VectorXd& x, const Eigen::VectorXd& y) { return (x - y).norm() / (1 + y.norm()); };
+  ++a->trials;
+  if (core.sigmaMax() <= 1e5) {
+    const Dense d = denseAtacom(k, J, psi, v_max, beta, u_rfm, p);
+    const double err = std::max(rel(ua, d.u_aux), rel(ut, d.u_tangent));
+    a->worst = std::max(a->worst, err);
+    if (err >= 1e-7) {
+      // near cond(S) = 1e5 the dense form itself drifts past 1e-7 (SVD of J_u and the Procrustes
+      // step each lose ~cond · eps); accept only when the long-double reference shows that the
+      // fast form is within 1e-7 and the dense one is the form that is off
+      const Dense ref = denseAtacom<long double>(k, J, psi, v_max, beta, u_rfm, p);
+      const double fast_err = std::max(rel(ua, ref.u_aux), rel(ut, ref.u_tangent));
+      const double dense_err = std::max(rel(d.u_aux, ref.u_aux), rel(d.u_tangent, ref.u_tangent));
+      ++a->dense_off;
+      a->worst_fast_vs_ld = std::max(a->worst_fast_vs_ld, fast_err);
+      ASSERT_LT(fast_err, 1e-7) << what << ": fast vs dense " << err << ", dense vs long double " << dense_err;
+      ASSERT_GT(dense_err, fast_err) << what;
+    }
+  } else {
+    ++a->ill;
+    const Dense ref = denseAtacom<long double>(k, J, psi, v_max, beta, u_rfm, p);
+    const double err = std::max(rel(ua, ref.u_aux), rel(ut, ref.u_tangent));
+    a->worst_ill = std::max(a->worst_ill, err);
+    ASSERT_LT(err, 1e-4) << what;
+  }
+}
+
+TEST(Atacom, FastFormAgreesOnRowsAtTheToleranceManyTouchingRowsAndSingularArms) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Agreement at_tolerance, crowded, rank_deficient, real_singular;
+  const int count = std::max(1, trials() / 3);
+  auto params = [&](int trial) {
+    AtacomParams p;
+    p.slack = static_cast<SlackFunction>(trial % 3);
+    p.tau = trial % 2 ? 1e-3 : 1e-6;
+    p.slack_velocity = 1 + 49 * std::abs(u(rng));
+    p.lambda_c = 60;
+    p.drift_clipping = trial % 5 != 0;
+    return p;
+  };
+  auto randomVector = [&](int size) { return Eigen::VectorXd(Eigen::VectorXd::NullaryExpr(size, [&] { return u(rng); })); };
+  auto randomMatrix = [&](int rows, int cols) {
+    return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(rows, cols, [&] { return u(rng); }));
+  };
+  for (int trial = 0; trial < count; ++trial) {
+    const AtacomParams p = params(trial);
+    const int n = 2 + trial % 6;
+    const Eigen::VectorXd v_max = (Eigen::VectorXd::Ones(n) + 2 * randomVector(n).cwiseAbs()).eval();
+    const Eigen::VectorXd u_rfm = randomVector(n);
+    // (a) every row exactly at -τ or one ulp either side of it
+    {
+      const int m = 1 + static_cast<int>(rng() % 12);
+      Eigen::VectorXd k(m), beta(m);
+      for (int i = 0; i < m; ++i) {
+        const double t = -p.tau;
+        k[i] = i % 3 == 0 ? t : i % 3 == 1 ? std::nextafter(t, 0.0) : std::nextafter(t, -1.0);
+        beta[i] = 1 + 9 * std::abs(u(rng));
+      }
+      compare(k, randomMatrix(m, n), randomVector(m), v_max, beta, u_rfm, p, &at_tolerance, "at tolerance " + std::to_string(trial));
+    }
+    // (b) between n + 1 and 3n touching or violated rows, plus a few free ones
+    {
+      const int touching = n + 1 + static_cast<int>(rng() % (2 * n)), m = touching + static_cast<int>(rng() % 4);
+      Eigen::VectorXd k(m), beta = Eigen::VectorXd::Constant(m, 10);
+      for (int i = 0; i < m; ++i) k[i] = i < touching ? -p.tau + (p.tau + 0.01) * std::abs(u(rng)) : -0.3 * std::abs(u(rng)) - p.tau;
+      compare(k, randomMatrix(m, n), randomVector(m), v_max, beta, u_rfm, p, &crowded, "crowded " + std::to_string(trial));
+    }
+    // (c) rank-deficient J = (m x r)(r x n), r < n, with touching rows among them
+    {
+      const int r = 1 + static_cast<int>(rng() % static_cast<unsigned>(n - 1)), m = 2 + static_cast<int>(rng() % 16);
+      const Eigen::MatrixXd J = randomMatrix(m, r) * randomMatrix(r, n);
+      Eigen::VectorXd k(m), beta = Eigen::VectorXd::Constant(m, 5);
+      for (int i = 0; i < m; ++i) k[i] = i % 2 ? -p.tau : -0.05 * std::abs(u(rng));
+      compare(k, J, randomVector(m), v_max, beta, u_rfm, p, &rank_deficient, "rank " + std::to_string(r) + " trial " + std::to_string(trial));
+    }
+  }
+  // (d) the real rows at singular arms: iiwa14 straight up (q = 0: joints 1, 3, 5, 7 collinear) and
+  // the FR3 with its elbow at the stretched limit, each slightly perturbed, rows set touching at random
+  for (const char* name : {"iiwa14", "fr3"}) {
+    Robot robot = loadBundled(name);
+    const bool iiwa = std::string(name) == "iiwa14";
+    // the FR3 with the table plane only: ~50 rows keep the long-double oracle affordable
+    ConstraintSet scene;
+    if (!iiwa) scene.planes.push_back({"table", Eigen::Vector3d::UnitZ(), 0.0});
+    RowSetOptions o = iiwa ? airHockeyRows() : RowSetOptions{};
+    if (!iiwa) o.scene_links = *robot.config.scene_links;
+    RowSet rows = RowSet::build(robot.model, robot.cover, scene, o).value();
+    const int n = rows.dof(), m = rows.rows();
+    Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n);
+    if (!iiwa) q0[3] = robot.model.limits()[3].upper;  // elbow stretched: joints 2, 4, 6 parallel
+    const FilterConfig c = iiwa ? airHockeyPreset(robot.model) : pickPreset(robot.model);
+    Eigen::VectorXd k(m), psi(m), beta = Eigen::VectorXd::Constant(m, iiwa ? c.beta_point : c.beta_scene);
+    Eigen::MatrixXd J(m, n);
+    for (int trial = 0; trial < 100; ++trial) {
+      const Eigen::VectorXd q = q0 + (trial % 4 == 0 ? 0.0 : 1e-6) * randomVector(n);
+      rows.evaluate(q, k, J, psi);
+      for (int i = 0; i < m; ++i) {
+        switch (rng() % 4) {
+          case 0: k[i] = -c.atacom.tau; break;
+          case 1: k[i] = 1e-3 * std::abs(u(rng)); break;
+          default: break;  // the row's own value
+        }
+      }
+      compare(k, J, psi, c.v_max, beta, randomVector(n), c.atacom, &real_singular, std::string(name) + " " + std::to_string(trial));
+    }
+  }
+  for (const auto& [label, a] : {std::pair{"rows at tolerance", &at_tolerance}, {"more touching rows than joints", &crowded},
+                                 {"rank-deficient J", &rank_deficient}, {"real arms at singularities", &real_singular}}) {
+    std::printf("%-31s %4d trials: fast vs dense worst %.3g (cond <= 1e5; %d beyond 1e-7 where the dense form is off, "
+                "fast vs long double there %.3g); %d with cond > 1e5, fast vs long double worst %.3g\n",
+                label, a->trials, a->worst, a->dense_off, a->worst_fast_vs_ld, a->ill, a->worst_ill);
+    EXPECT_GT(a->trials, 0);
+  }
+  EXPECT_GT(real_singular.trials, 0);
 }
 
 TEST(Atacom, FarFromEveryBoundaryTheActionKeepsItsMeaning) {

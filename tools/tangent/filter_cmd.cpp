@@ -4,14 +4,18 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <algorithm>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "robot_cmd.hpp"
 #include "tangent/constraints/atacom_filter.hpp"
+#include "tangent/constraints/cartesian_policy.hpp"
 #include "tangent/constraints/constraint_set.hpp"
 #include "tangent/constraints/detail/yaml_writer.hpp"
 #include "tangent/constraints/filter_config.hpp"
+#include "tangent/constraints/policy_runner.hpp"
 
 namespace tangent::tools {
 
@@ -112,18 +116,40 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   if (!why.empty()) return fail("--q0: " + why);
   auto actions = readActions(o.actions, n);
   if (!actions) return fail(actions.errors().front().str());
-  auto rows = RowSet::build(model, *robot->spheres, *scene, file.rows);
+  auto row_options = rowOptions(file, model, *robot->spheres);  // reads self_collision.srdf
+  if (!row_options) return fail(row_options.errors().front().str());
+  auto rows = RowSet::build(model, *robot->spheres, *scene, *row_options);
   if (!rows) return fail(rows.errors().front().str());
   const FilterConfig config = makeConfig(file, model, o.rate_hz);
   AtacomFilter filter(std::move(rows).value(), config);
-  Kinematics kin(model);
-  Eigen::Matrix<double, 3, Eigen::Dynamic> J_ee(3, n);
 
-  // policy times: the file's, or evenly spaced at --policy-rate
+  // the policy side: rows at the policy rate, cut into chunks, through the runner
+  if (o.interpolate != "zoh" && o.interpolate != "linear")
+    return fail("--interpolate must be zoh or linear, not '" + o.interpolate + "'");
+  if (o.execute > 0 && o.chunk <= 0) return fail("--execute needs --chunk");
+  if (o.chunk < 0 || o.execute < 0) return fail("--chunk and --execute must be positive");
+  if (o.chunk > 0 && o.execute > o.chunk)
+    return fail("--execute " + std::to_string(o.execute) + " is more than the chunk of " + std::to_string(o.chunk));
+  const std::size_t n_rows = actions->t.size();
   std::vector<double> t_policy = actions->t;
   if (o.policy_rate_hz > 0)
-    for (std::size_t i = 0; i < t_policy.size(); ++i) t_policy[i] = actions->t[0] + static_cast<double>(i) / o.policy_rate_hz;
+    for (std::size_t i = 0; i < n_rows; ++i) t_policy[i] = actions->t[0] + static_cast<double>(i) / o.policy_rate_hz;
   const double dt = config.dt_s;
+  const double policy_rate = o.policy_rate_hz > 0 ? o.policy_rate_hz
+                             : n_rows > 1         ? static_cast<double>(n_rows - 1) / (t_policy.back() - t_policy.front())
+                                                  : 1 / dt;
+  PolicyRunnerConfig runner_config;
+  runner_config.policy_rate_hz = policy_rate;
+  runner_config.chunk_size = o.chunk > 0 ? o.chunk : 2;
+  runner_config.execute = o.chunk > 0 ? (o.execute > 0 ? o.execute : o.chunk) : 1;
+  runner_config.interpolation = o.interpolate == "linear" ? Interpolation::kLinear : Interpolation::kZeroOrderHold;
+  std::unique_ptr<CartesianPolicy> cartesian;
+  if (actions->cartesian) cartesian = std::make_unique<CartesianPolicy>(model);  // x-y of the tip, DLS
+  PolicyRunner runner(filter, runner_config, cartesian.get());
+  const int dim = runner.actionDim();
+  const auto stride = static_cast<std::size_t>(runner_config.execute);
+  Eigen::MatrixXd chunk(dim, runner_config.chunk_size);
+
   const double t0 = t_policy.front(), t_end = t_policy.back() + (o.policy_rate_hz > 0 ? 1 / o.policy_rate_hz : dt);
   std::ostringstream csv;
   csv.precision(9);
@@ -131,35 +157,34 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   for (const char* p : {"q_", "a_", "dq_"})
     for (int j = 0; j < n; ++j) csv << ',' << p << j;
   csv << ",k_max,status\n";
-  Eigen::VectorXd q = *q0, a(n), dq(n), k(filter.rows()), psi(filter.rows());
+  Eigen::VectorXd q = *q0, dq(n), k(filter.rows()), psi(filter.rows());
   Eigen::MatrixXd Jk(filter.rows(), n);
   RowSet probe = filter.rowSet();
   std::map<std::string, long> counts;
-  long steps = 0, violating = 0, scaled = 0;
+  std::vector<long> touching_steps(static_cast<std::size_t>(filter.rows()), 0);
+  long steps = 0, violating = 0, scaled = 0, chunks = 0;
   double max_k = -1e300;
-  std::size_t row = 0;
+  std::size_t next = 0;  // first row of the next chunk to submit
   for (double t = t0; t < t_end - 1e-12; t = t0 + static_cast<double>(steps) * dt) {
-    // zero-order hold: the newest policy action issued at or before t
-    while (row + 1 < t_policy.size() && t_policy[row + 1] <= t + 1e-12) ++row;
-    const auto& act = actions->a[row];
-    if (actions->cartesian) {
-      // damped least squares on the end-effector x-y rows; the height is the constraints' job
-      kin.update(q);
-      kin.pointJacobian(model.tipLink(), Eigen::Vector3d::Zero(), J_ee);
-      const Eigen::MatrixXd Jxy = J_ee.topRows(2);
-      const Eigen::Vector2d v(act[0], act[1]);
-      a = Jxy.transpose() * (Jxy * Jxy.transpose() + 1e-4 * Eigen::Matrix2d::Identity()).ldlt().solve(v);
-    } else {
-      a = Eigen::Map<const Eigen::VectorXd>(act.data(), n);
+    // submit every chunk issued at or before t
+    while (next < n_rows && t_policy[next] <= t + 1e-12) {
+      const std::size_t count = std::min(static_cast<std::size_t>(runner_config.chunk_size), n_rows - next);
+      for (std::size_t c = 0; c < count; ++c)
+        chunk.col(static_cast<Eigen::Index>(c)) = Eigen::Map<const Eigen::VectorXd>(actions->a[next + c].data(), dim);
+      runner.submit(t_policy[next], chunk.leftCols(static_cast<Eigen::Index>(count)));
+      ++chunks;
+      next += stride;
     }
+    const RunnerStep r = runner.step(q, t, t, dq);
+    const Eigen::VectorXd& a = runner.jointAction();
     std::string status = "ok";
     if (o.unsafe) {
-      dq = a;
+      dq = a;  // the same policy action, unfiltered
     } else {
-      const auto r = filter.step(q, a, t, t_policy[row], t, dq);
-      status = toString(r.status);
-      scaled += r.status == FilterStatus::kScaled;
+      status = toString(r.filter.status);
+      scaled += r.filter.status == FilterStatus::kScaled;
     }
+    for (int row : filter.touchingRows()) ++touching_steps[static_cast<std::size_t>(row)];
     probe.evaluate(q, k, Jk, psi);
     const double km = k.maxCoeff();
     max_k = std::max(max_k, km);
@@ -175,9 +200,21 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   }
   if (auto e = detail::writeTextFileAtomic(o.output, csv.str()); !e.empty()) return fail(e.front().str());
   out << (o.unsafe ? "unfiltered" : "filtered") << " replay of " << o.actions << " at " << 1 / dt << " Hz\n";
+  out << "policy: " << policy_rate << " Hz, " << chunks << " chunks of " << runner_config.chunk_size << " ("
+      << runner_config.execute << " executed), " << toString(runner_config.interpolation) << '\n';
   out << "steps: " << steps << "\nmax k: " << max_k << "\nviolating steps (k > 0): " << violating
       << "\nscaled steps: " << scaled << "\nstatus:";
   for (const auto& [s, c] : counts) out << ' ' << s << '=' << c;
+  // the rows the filter was touching (k > -τ) most often at the visited states
+  std::vector<int> order;
+  for (int i = 0; i < filter.rows(); ++i)
+    if (touching_steps[static_cast<std::size_t>(i)] > 0) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return touching_steps[static_cast<std::size_t>(a)] > touching_steps[static_cast<std::size_t>(b)];
+  });
+  out << "\ntouching rows: " << order.size() << " of " << filter.rows();
+  for (std::size_t i = 0; i < std::min<std::size_t>(order.size(), 5); ++i)
+    out << "\n  " << touching_steps[static_cast<std::size_t>(order[i])] << " steps  " << filter.rowSet().describe(order[i]);
   out << "\nwrote " << o.output << '\n';
   return 0;
 }

@@ -18,9 +18,16 @@ struct ActionTable {
 // `dof` is the robot's joint count (a joint table must have dof action columns).
 Result<ActionTable> readActions(const std::string& path, int dof);
 
+// The CSV rows are the policy's actions at the policy rate (--policy-rate, else the rows' mean
+// spacing). They reach the filter through a PolicyRunner: chunk k holds rows k·execute ...
+// k·execute + chunk - 1 and is issued at row k·execute's time. The default (chunk 0) is a chunk of
+// the row and its successor with one executed: the newest row is held (zoh) or interpolated
+// toward the next one (linear).
 struct ReplayOptions {
   std::string robot, constraints, config, actions, output, q0;
   double rate_hz = 0, policy_rate_hz = 0;
+  int chunk = 0, execute = 0;      // 0: the default above; execute 0 with a chunk: all of it
+  std::string interpolate = "zoh";  // zoh | linear
   bool unsafe = false;
 };
 // Returns the process exit code; one-line errors go to `err`, the summary to `out`.

@@ -117,6 +117,12 @@ int main(int argc, char** argv) {
   replay->add_option("--rate", replay_options.rate_hz, "control rate (Hz); default: the config's")->check(finiteRange(1.0, 20000.0));
   replay->add_option("--policy-rate", replay_options.policy_rate_hz, "space the CSV rows at this rate instead of their t")
       ->check(finiteRange(0.1, 20000.0));
+  replay->add_option("--chunk", replay_options.chunk, "actions per policy chunk (rows k*M .. k*M+N-1 issued at row k*M)")
+      ->check(CLI::Range(1, 1000));
+  replay->add_option("--execute", replay_options.execute, "actions of each chunk executed before the next (default: all)")
+      ->check(CLI::Range(1, 1000));
+  replay->add_option("--interpolate", replay_options.interpolate, "between policy actions: zoh (default) or linear")
+      ->check(CLI::IsMember({"zoh", "linear"}));
   replay->add_flag("--unsafe", replay_options.unsafe, "run the same actions without the filter, for comparison");
   replay->add_option("-o,--output", replay_options.output, "output CSV")->required();
   replay->callback([&] {

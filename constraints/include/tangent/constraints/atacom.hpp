@@ -1,11 +1,12 @@
 #pragma once
 // ATACOM: acting on the tangent space of the constraint manifold (Liu, Tateo, Peters et al.,
-// CoRL 2021; T-RO 2024), as specified in docs/atacom.md. The fast form of §3: one QR of the
-// stacked (n + m) x n matrix [I; D^-1 H] and one SVD of its n x n factor R per step, O(m n^2).
+// CoRL 2021; T-RO 2024), as specified in docs/atacom.md. The fast form of §3: a triangular
+// factor R of the stacked (n + m) x n matrix [I; D^-1 H] and one SVD of R per step, O(m n^2).
 // Nothing here allocates after construction.
 
 #include <Eigen/Core>
-#include <Eigen/QR>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include <string>
@@ -28,6 +29,18 @@ double slackDerivative(SlackFunction f, double mu, double beta, double tau, doub
 // §2 steps 2-9 for given constraint values k (m), Jacobian J_k (m x n), drift ψ_z (m),
 // joint velocity scales G = diag(v_max) and normalised policy action u_rfm (n):
 //   u_aux = -M^-1 H^T D^-2 (ψ + λ_c c),  B_q = M^-1/2,  M = I + H^T D^-2 H,  H = J_k G.
+//
+// How (§3, exactly, in a cheaper order): u_aux is the least-squares solution of S x = [0; r] with
+// S = [I; D^-1 H], r = D^-1 (ψ + λ_c c), and M = S^T S. Rows whose rank-one term is small
+// (|h_i| / a_i <= 1, every row far from its boundary, where a_i is at or near 1/τ) are summed in
+// normal-equation form, M_far = I + Σ h_i h_i^T / a_i^2, which is well conditioned (eigenvalues
+// in [1, 1 + Σ |h_i|^2 / a_i^2]), and factored by Cholesky, M_far = R_0^T R_0. Only the remaining
+// rows, the ones whose 1/a_i reaches up to 1/τ, go through Householder reflections of the stacked
+// [R_0; D^-1 H_near] that keep its triangular top, so that the ill-conditioned part never meets
+// the normal equations (the precision issue of §3). Far rows are not skipped: every row
+// contributes. Then B_q u = V Σ^-1 V^T u from the SVD of the n x n factor R (or, while |R|_F <=
+// 1e3, from the eigenvectors of M = R^T R, equally precise there and cheaper). Cost O(m n^2) with
+// a small constant; fixed-size matrices for n = 7.
 class AtacomCore {
  public:
   AtacomCore(int dof, int rows);
@@ -44,19 +57,26 @@ class AtacomCore {
   // when many rows touch (atacom.md §7)
   double sigmaMin() const { return sigma_min_; }
   double sigmaMax() const { return sigma_max_; }
+  // rows that went through the reflections at the last solve (the rest were summed)
+  int nearRows() const { return m_near_; }
+
+  // buffers shared with the factorisation helper (internal)
+  struct Work {
+    Eigen::MatrixXd Ft;  // n x m: columns D^-1 h_i of the far rows
+    Eigen::VectorXd rf;  // m: D^-1 (ψ + λ_c c)_i of the far rows
+    Eigen::MatrixXd S;   // (n + m) x n: [R_0; D^-1 H_near]
+    Eigen::VectorXd y;   // n + m: its right-hand side
+  };
 
  private:
-  int n_, m_;
-  Eigen::MatrixXd S_;       // (n + m) x n: [I; D^-1 H]
-  Eigen::VectorXd a_, b_, rhs_;  // m: slack derivative, ψ + λ_c c, and D^-1 (ψ + λ_c c)
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
-  Eigen::MatrixXd R_;       // n x n
+  int n_, m_, m_near_ = 0;
+  Work w_;
+  // the factorisation for n != 7 (n = 7 uses fixed-size matrices on the stack)
+  Eigen::MatrixXd M_, R_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
-  Eigen::VectorXd tmp_;        // n
-  Eigen::VectorXd y_;          // n + m
-  Eigen::Matrix<long double, Eigen::Dynamic, 1> r_;  // n + m, residual for the refinement
-  Eigen::VectorXd x_, g_;      // n
-  Eigen::VectorXd workspace_;  // Householder application
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
+  Eigen::VectorXd z_, x_, t_;
   double sigma_min_ = 1, sigma_max_ = 1;
 };
 

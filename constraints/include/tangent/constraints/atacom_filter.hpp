@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 #include "tangent/constraints/atacom.hpp"
 #include "tangent/constraints/rows.hpp"
 
@@ -28,11 +30,22 @@ struct FilterConfig {
   Eigen::VectorXd a_max;                // braking deceleration per joint, rad/s^2 (default 10)
 };
 
+// The rows that are touching (active within the slack tolerance: k > -τ, violated rows included)
+// at one step, the closest first. A fixed-capacity list so that a status is a plain value the
+// control loop can copy without allocating; AtacomFilter::touchingRows() has every one of them.
+struct TouchingRows {
+  static constexpr int kCapacity = 16;
+  int count = 0;                      // entries in row[] (at most kCapacity)
+  int row[kCapacity] = {};            // indices into RowSet::info(), largest k first
+  double k[kCapacity] = {};           // their constraint values
+};
+
 struct FilterStep {
   FilterStatus status = FilterStatus::kOk;
   double k_max = 0;      // largest constraint value (<= 0 safe)
   int k_max_row = -1;    // which row (RowSet::info())
-  int touching = 0;      // rows with k > -τ
+  int touching = 0;      // rows with k > -τ (may exceed touching_rows.count)
+  TouchingRows touching_rows;  // the `touching` rows with the largest k, RowSet::describe() names them
   double scale = 1;      // how much of the unscaled safe velocity was sent
 };
 
@@ -54,8 +67,13 @@ class AtacomFilter {
                   Eigen::Ref<Eigen::VectorXd> dq_safe) {
     return step(q, dq_policy, 0, 0, 0, dq_safe);
   }
+  // An upstream stage (policy runner, Cartesian mapping) found invalid input: zero velocity,
+  // status invalid, and the stale brake ramp restarts from zero, exactly as for NaN in step().
+  FilterStep reject(Eigen::Ref<Eigen::VectorXd> dq_safe);
   // evaluated constraint values of the last step
   const Eigen::VectorXd& k() const { return k_; }
+  // every touching row of the last step, in row order (capacity rows(): filling it never allocates)
+  const std::vector<int>& touchingRows() const { return touching_; }
 
  private:
   RowSet rows_;
@@ -63,6 +81,7 @@ class AtacomFilter {
   AtacomCore core_;
   Eigen::VectorXd k_, psi_, beta_, u_rfm_, u_aux_, u_tan_, u_, dq_, dq_corr_, dq_tan_, Jdq_, Jtan_, previous_;
   Eigen::MatrixXd J_;
+  std::vector<int> touching_;
 };
 
 }  // namespace tangent::constraints

@@ -16,7 +16,10 @@ struct FilterFile {
   FilterConfig filter;          // v_max/a_max left empty: filled from the robot by makeConfig()
   double velocity_scale = 1.0;  // v_max = scale * URDF velocity limits
   double deceleration_radps2 = 10;
-  RowSetOptions rows;
+  RowSetOptions rows;            // self_collision_pairs: the explicit `pairs` only
+  // self_collision.srdf resolved against the filter file's folder ("" when absent); rowOptions()
+  // derives the pairs from it
+  std::string self_collision_srdf;
   bool lambda_c_given = false;
 };
 
@@ -24,6 +27,11 @@ inline constexpr const char* kFilterFormat = "tangent/filter";
 
 Result<FilterFile> parseFilterFile(const std::string& text, const std::string& filename);
 Result<FilterFile> readFilterFile(const std::string& path);
+
+// The RowSetOptions of the file for `model` and `cover`: the explicit self-collision pairs plus,
+// with self_collision.srdf, every non-adjacent pair of sphere-carrying links the SRDF does not
+// disable (selfCollisionPairs()); SRDF errors carry its file and line.
+Result<RowSetOptions> rowOptions(const FilterFile& file, const RobotModel& model, const SphereCover& cover);
 
 // The FilterConfig for `model` at `rate_hz` (0: the file's rate): G from the URDF limits,
 // λ_c = rate unless the file gives it.

@@ -58,6 +58,11 @@ class RowSet {
   int dof() const { return kin_.dof(); }
   const std::vector<RowInfo>& info() const { return info_; }
   RowType type(int row) const { return info_[static_cast<std::size_t>(row)].type; }
+  // Link names for RowInfo::link / other_link (index into RobotModel::links()).
+  const std::string& linkName(int link) const { return link_names_[static_cast<std::size_t>(link)]; }
+  // One line naming the row for people: "box crate: fr3_link5 sphere 3", "joint_limit fr3_joint4",
+  // "self_collision fr3_link1 sphere 2 / fr3_hand sphere 0". Allocates: off the control path.
+  std::string describe(int row) const;
 
   // k (m), J_k_q (m x n), psi_z (m) at joint positions q
   void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> k,
@@ -82,6 +87,7 @@ class RowSet {
   std::vector<LinkPointRow> points_;
   std::vector<int> point_links_;
   std::vector<RowInfo> info_;
+  std::vector<std::string> link_names_;
   // per-step buffers
   std::vector<Eigen::Vector3d> x_;                              // sphere centres in base
   std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> J_x_;  // their Jacobians
