@@ -114,3 +114,8 @@ set_tests_properties(${calib_all_tests} PROPERTIES LABELS calib)
 # tangent validate knows the calibration files too
 add_test(NAME cli.validate_board COMMAND $<TARGET_FILE:tangent> validate ${PROJECT_SOURCE_DIR}/data/calib/charuco_9x7_30mm.yaml)
 set_tests_properties(cli.validate_board PROPERTIES PASS_REGULAR_EXPRESSION "^ok\n$" LABELS calib)
+# the whole chain: calibrate a synthetic rig, then run the scene pipeline with the calibrated cameras
+add_test(NAME cli.calib_to_scene_demo COMMAND bash ${PROJECT_SOURCE_DIR}/tools/demo_calib_scene.sh
+  ${CMAKE_CURRENT_BINARY_DIR}/calib_demo $<TARGET_FILE:tangent>)
+set_tests_properties(cli.calib_to_scene_demo PROPERTIES LABELS "calib;heavy" TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "ok\n.*box +2 +obstacle .*3 views, 3 boxes")
