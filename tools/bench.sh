@@ -3,17 +3,28 @@
 #   bash tools/bench.sh [--smoke] [BENCHMARK ARGS...]
 # --smoke runs each benchmark briefly (CI keeps them compiling and running); without it, 20
 # repetitions with median and max, the figures quoted in notes.
+# scene_benchmark compares against Open3D 0.16 (Debian libopen3d-dev); it is installed here when
+# missing and we run as root (CI), else scene_benchmark is built without the comparison.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="$here/build-bench"
 args=(--benchmark_repetitions=20 --benchmark_report_aggregates_only=true)
 if [ "${1:-}" = "--smoke" ]; then
+  # a few iterations each (one for scene_benchmark, whose iteration takes longer than this)
   args=(--benchmark_min_time=0.01)
   shift
 fi
+if ! dpkg -s libopen3d-dev >/dev/null 2>&1; then
+  if [ "$(id -u)" = 0 ]; then
+    apt-get update
+    apt-get install -y --no-install-recommends libopen3d-dev
+  else
+    echo "bench.sh: libopen3d-dev is not installed (and not root): scene_benchmark runs without Open3D" >&2
+  fi
+fi
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DTANGENT_BUILD_BENCHMARKS=ON -DTANGENT_BUILD_TESTS=OFF
-cmake --build "$build_dir" -j "$jobs" --target kinematics_benchmark filter_benchmark
-for b in kinematics_benchmark filter_benchmark; do
+cmake --build "$build_dir" -j "$jobs" --target kinematics_benchmark filter_benchmark scene_benchmark
+for b in kinematics_benchmark filter_benchmark scene_benchmark; do
   "$build_dir/tests/benchmarks/$b" "${args[@]}" "$@"
 done

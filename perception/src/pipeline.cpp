@@ -57,22 +57,152 @@ bool isFlying(const DepthImage& depth, int u, int v, float z, const PipelineOpti
   return false;
 }
 
-// Median of the object's own valid depths around (u, v); the pixel's own depth when fewer than
-// half of the window are valid (no support for a robust estimate).
-float medianDepth(const DepthImage& depth, const InstanceMask& mask, int u, int v, int r, std::vector<float>* buf) {
-  const std::uint32_t id = mask.at(u, v);
-  buf->clear();
-  for (int y = std::max(0, v - r); y <= std::min(depth.height - 1, v + r); ++y)
-    for (int x = std::max(0, u - r); x <= std::min(depth.width - 1, u + r); ++x) {
-      const float z = depth.at(x, y);
-      if (z > 0 && mask.at(x, y) == id) buf->push_back(z);
+// Median of the object's own valid depths in the (2r+1) x (2r+1) window around (u, v); the
+// pixel's own depth when fewer than half of the window are valid (no support for a robust
+// estimate). Of an even count, the upper of the two middle values.
+// This runs for every surviving object pixel (~200k per scene); a selection per pixel was most of
+// the lifting time. Pixels come in raster order, so the window's values are kept sorted and slid
+// along the row: one column leaves, one column enters (each sorted, seven values for r = 3),
+// merged in one pass. The window holds exactly the multiset a fresh gather would, so the median
+// is the same value, not an approximation. A new row, another id or a jump of more than a
+// window width starts the window afresh.
+class WindowMedian {
+ public:
+  WindowMedian(const DepthImage& depth, const InstanceMask& mask, int r)
+      : depth_(depth),
+        mask_(mask),
+        r_(r),
+        side_(static_cast<std::size_t>(2 * r + 1)),
+        window_(side_ * side_),
+        sorted_(window_),
+        next_(window_),
+        columns_(side_ * (side_ + 2)),
+        column_size_(side_ + 2) {}
+
+  float operator()(int u, int v) {
+    const std::uint32_t id = mask_.at(u, v);
+    if (v != v_ || id != id_ || u <= u_ || u - u_ > 2 * r_ + 1) {
+      restart(u, v, id);
+    } else {
+      while (u_ < u) slide();
     }
-  const std::size_t window = static_cast<std::size_t>((2 * r + 1) * (2 * r + 1));
-  if (2 * buf->size() < window) return depth.at(u, v);
-  auto mid = buf->begin() + static_cast<std::ptrdiff_t>(buf->size() / 2);
-  std::nth_element(buf->begin(), mid, buf->end());
-  return *mid;
-}
+    if (2 * n_ < window_) return depth_.at(u, v);
+    return sorted_[n_ / 2];
+  }
+
+ private:
+  // The valid depths of id_ in column x of the window's rows, sorted (insertion sort of at most
+  // 2r+1 values). Columns are kept in a ring of 2r+3 slots by x (the window, the entering column
+  // and the leaving one, which must not share a slot): each is gathered once when it enters the
+  // window and found again when it leaves.
+  const float* column(int x, std::size_t* n) {
+    if (x < 0 || x >= depth_.width) {
+      *n = 0;
+      return nullptr;
+    }
+    const std::size_t slot = static_cast<std::size_t>(x) % (side_ + 2);
+    float* out = columns_.data() + slot * side_;
+    if (column_x_[slot] == x) {
+      *n = column_size_[slot];
+      return out;
+    }
+    std::size_t count = 0;
+    const std::size_t width = static_cast<std::size_t>(depth_.width);
+    const float* z_col = depth_.depth_m.data() + static_cast<std::size_t>(x);
+    const std::uint32_t* id_col = mask_.ids.data() + static_cast<std::size_t>(x);
+    for (int y = std::max(0, v_ - r_); y <= std::min(depth_.height - 1, v_ + r_); ++y) {
+      const float z = z_col[static_cast<std::size_t>(y) * width];
+      if (!(z > 0) || id_col[static_cast<std::size_t>(y) * width] != id_) continue;
+      std::size_t k = count++;
+      for (; k > 0 && out[k - 1] > z; --k) out[k] = out[k - 1];
+      out[k] = z;
+    }
+    column_x_[slot] = x;
+    column_size_[slot] = count;
+    *n = count;
+    return out;
+  }
+
+  void restart(int u, int v, std::uint32_t id) {
+    u_ = u;
+    v_ = v;
+    id_ = id;
+    std::fill(column_x_.begin(), column_x_.end(), -1);  // the ring belongs to one row and id
+    n_ = 0;
+    for (int x = u - r_; x <= u + r_; ++x) {
+      std::size_t n = 0;
+      const float* c = column(x, &n);
+      std::copy(c, c + n, sorted_.data() + n_);
+      n_ += n;
+    }
+    std::sort(sorted_.begin(), sorted_.begin() + static_cast<std::ptrdiff_t>(n_));
+  }
+
+  // the number of a[0, n) below x; iterations are independent, so this vectorises
+  static std::size_t countBelow(const float* a, std::size_t n, float x) {
+    std::uint32_t c = 0;
+    for (std::size_t i = 0; i < n; ++i) c += a[i] < x ? 1u : 0u;
+    return c;
+  }
+
+  // The window moves one pixel right: drop column u - r, merge in column u + r + 1. Where each
+  // leaving and entering value sits is found by counting (no chain of dependent loads and
+  // unpredictable branches, which a two-pointer merge over the window is), then the window is
+  // moved in at most 2r+2 contiguous pieces.
+  void slide() {
+    std::size_t n_out = 0, n_in = 0;
+    const float* leaving = column(u_ - r_, &n_out);
+    const float* entering = column(u_ + r_ + 1, &n_in);
+    ++u_;
+    float* a = sorted_.data();
+    std::size_t n = n_;
+    if (n_out > 0) {
+      // leaving is a sub-multiset of the window: value j sits after the window's smaller values
+      // and after the leaving values equal to it that come before it
+      std::size_t* at = at_.data();
+      for (std::size_t j = 0, equal = 0; j < n_out; ++j) {
+        equal = j > 0 && leaving[j] == leaving[j - 1] ? equal + 1 : 0;
+        at[j] = countBelow(a, n, leaving[j]) + equal;
+      }
+      std::size_t write = at[0];
+      for (std::size_t j = 0; j < n_out; ++j) {
+        const std::size_t from = at[j] + 1, to = j + 1 < n_out ? at[j + 1] : n;
+        std::copy(a + from, a + to, a + write);
+        write += to - from;
+      }
+      n = write;
+    }
+    if (n_in > 0) {
+      float* out = next_.data();
+      std::size_t k = 0, previous = 0;
+      for (std::size_t j = 0; j < n_in; ++j) {
+        const std::size_t at = countBelow(a, n, entering[j]);
+        std::copy(a + previous, a + at, out + k);
+        k += at - previous;
+        out[k++] = entering[j];
+        previous = at;
+      }
+      std::copy(a + previous, a + n, out + k);
+      k += n - previous;
+      sorted_.swap(next_);
+      n = k;
+    }
+    n_ = n;
+  }
+
+  const DepthImage& depth_;
+  const InstanceMask& mask_;
+  int r_;
+  std::size_t side_, window_;
+  int u_ = -1, v_ = -1;
+  std::uint32_t id_ = 0;
+  std::vector<float> sorted_, next_;  // the window's values, sorted: the first n_
+  std::size_t n_ = 0;
+  std::vector<float> columns_;  // ring of sorted columns, side_ floats per slot
+  std::vector<std::size_t> at_ = std::vector<std::size_t>(side_);  // where the leaving values sit
+  std::vector<std::size_t> column_size_;
+  std::vector<int> column_x_ = std::vector<int>(column_size_.size(), -1);
+};
 
 std::string objectName(const SceneDescription& scene, std::uint32_t id) {
   if (const SceneObject* o = scene.findObject(id); o && !o->name.empty()) return o->name;
@@ -92,35 +222,86 @@ LiftedView liftView(const SceneCamera& camera, const View& view, const PipelineO
   const double fx = camera.model.fx(), fy = camera.model.fy();
   const double cx = camera.model.cx(), cy = camera.model.cy();
   const double skew = camera.model.K(0, 1);
+  const std::size_t width = static_cast<std::size_t>(std::max(0, depth.width));
 
-  std::map<std::uint32_t, std::vector<Eigen::Vector3d>> by_id;
-  std::map<std::uint32_t, std::size_t> pixels;
-  for (std::uint32_t id : mask.ids)
-    if (id != 0) ++pixels[id];
-  for (const auto& [id, count] : pixels) by_id[id];  // every id of the mask, even with no valid depth
-  std::vector<Eigen::Vector3d> background;
+  // the ids of the mask (sorted, without 0) and their pixel counts; ids come in runs along a
+  // row, so a pixel's slot is looked up only when its id differs from the previous pixel's
+  std::vector<std::uint32_t>& ids = out.ids;
+  std::vector<std::size_t>& pixels = out.mask_pixels;
+  std::uint32_t last_id = 0;
+  std::int32_t last_slot = -1;
+  for (const std::uint32_t id : mask.ids) {
+    if (id == 0) continue;
+    if (id != last_id) {
+      auto it = std::lower_bound(ids.begin(), ids.end(), id);
+      if (it == ids.end() || *it != id) {
+        pixels.insert(pixels.begin() + (it - ids.begin()), 0);
+        it = ids.insert(it, id);
+      }
+      last_id = id;
+      last_slot = static_cast<std::int32_t>(it - ids.begin());
+    }
+    ++pixels[static_cast<std::size_t>(last_slot)];
+  }
+  const auto slotOf = [&](std::uint32_t id) {
+    if (id == 0) return std::int32_t{-1};
+    if (id != last_id) {
+      last_id = id;
+      last_slot = static_cast<std::int32_t>(std::lower_bound(ids.begin(), ids.end(), id) - ids.begin());
+    }
+    return last_slot;
+  };
+
+  // which pixels survive, and their (median-filtered) depth; lifted afterwards into matrices
+  // allocated once at their final size
+  struct Accepted {
+    std::uint32_t pixel;
+    float z;
+  };
+  std::vector<std::vector<Accepted>> accepted(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) accepted[k].reserve(pixels[k]);
+  std::vector<Accepted> background;
   const int stride = std::max(1, options.background_stride_px);
-  std::vector<float> window;
+  background.reserve((width / static_cast<std::size_t>(stride) + 1) *
+                     (static_cast<std::size_t>(std::max(0, depth.height)) / static_cast<std::size_t>(stride) + 1));
+  WindowMedian median(depth, mask, std::max(0, options.depth_median_px));
   for (int v = 0; v < depth.height; ++v) {
+    const bool background_row = v % stride == 0;
+    const std::size_t row = static_cast<std::size_t>(v) * width;
     for (int u = 0; u < depth.width; ++u) {
-      const std::uint32_t id = mask.at(u, v);
+      const std::size_t i = row + static_cast<std::size_t>(u);
+      const std::int32_t slot = slotOf(mask.ids[i]);
       // background pixels are only needed sparsely, for the table plane
-      if (id == 0 && (u % stride != 0 || v % stride != 0)) continue;
-      float z = depth.at(u, v);
+      if (slot < 0 && (!background_row || u % stride != 0)) continue;
+      float z = depth.depth_m[i];
       if (!(z > 0)) continue;
       if (z < options.depth_min_m || z > options.depth_max_m) {
         ++out.rejected_range;
         continue;
       }
       if (!band.empty() && band.at<std::uint8_t>(v, u)) {
-        if (id != 0) ++out.rejected_edge;
+        if (slot >= 0) ++out.rejected_edge;
         continue;
       }
       if (isFlying(depth, u, v, z, options)) {
-        if (id != 0) ++out.rejected_flying;
+        if (slot >= 0) ++out.rejected_flying;
         continue;
       }
-      if (id != 0 && options.depth_median_px > 0) z = medianDepth(depth, mask, u, v, options.depth_median_px, &window);
+      if (slot < 0) {
+        background.push_back({static_cast<std::uint32_t>(i), z});
+        continue;
+      }
+      if (options.depth_median_px > 0) z = median(u, v);
+      accepted[static_cast<std::size_t>(slot)].push_back({static_cast<std::uint32_t>(i), z});
+    }
+  }
+
+  // lift: pinhole (with skew) in closed form, through the camera model when it is distorted
+  const auto lift = [&](const std::vector<Accepted>& from, Eigen::Matrix3Xd* to) {
+    to->resize(3, static_cast<Eigen::Index>(from.size()));
+    for (std::size_t k = 0; k < from.size(); ++k) {
+      const int u = static_cast<int>(from[k].pixel % width), v = static_cast<int>(from[k].pixel / width);
+      const double z = from[k].z;
       Eigen::Vector3d p_camera;
       if (distorted) {
         p_camera = camera.model.unproject(Eigen::Vector2d(u, v), z);
@@ -128,24 +309,12 @@ LiftedView liftView(const SceneCamera& camera, const View& view, const PipelineO
         const double y = (v - cy) / fy;
         p_camera = Eigen::Vector3d(((u - cx) - skew * y) / fx * z, y * z, z);
       }
-      const Eigen::Vector3d p_base = T_base_camera * p_camera;
-      if (id == 0) {
-        background.push_back(p_base);
-      } else {
-        by_id[id].push_back(p_base);
-      }
+      to->col(static_cast<Eigen::Index>(k)) = T_base_camera * p_camera;
     }
-  }
-  for (auto& [id, pts] : by_id) {
-    out.ids.push_back(id);
-    out.mask_pixels.push_back(pixels[id]);
-    Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(pts.size()));
-    for (std::size_t i = 0; i < pts.size(); ++i) m.col(static_cast<Eigen::Index>(i)) = pts[i];
-    out.points.push_back(std::move(m));
-  }
-  out.background.resize(3, static_cast<Eigen::Index>(background.size()));
-  for (std::size_t i = 0; i < background.size(); ++i)
-    out.background.col(static_cast<Eigen::Index>(i)) = background[i];
+  };
+  out.points.resize(ids.size());  // every id of the mask, even with no valid depth
+  for (std::size_t k = 0; k < ids.size(); ++k) lift(accepted[k], &out.points[k]);
+  lift(background, &out.background);
   return out;
 }
 
@@ -365,6 +534,15 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
   }
   result.times.boxes_ms = msSince(t0);
 
+  // mask ids the scene does not declare are obstacles (formats.md), but when the scene declares
+  // its objects such an id is usually a mislabelled mask: say so
+  if (!scene.objects.empty()) {
+    for (const auto& c : result.clouds)
+      if (!scene.findObject(c.id))
+        result.warnings.push_back("mask id " + std::to_string(c.id) +
+                                  " is not declared under objects in the scene; treated as an obstacle (" + c.name +
+                                  ")");
+  }
   // declared objects that no view saw are worth a warning: a missing obstacle is never silent
   for (const auto& o : scene.objects) {
     if (o.role != ObjectRole::kObstacle) continue;

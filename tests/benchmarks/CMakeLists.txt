@@ -11,3 +11,25 @@ target_compile_definitions(filter_benchmark PRIVATE TANGENT_SOURCE_DIR="${PROJEC
 target_include_directories(filter_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_executable(obb_benchmark obb_benchmark.cpp)
 target_link_libraries(obb_benchmark PRIVATE tangent::perception benchmark::benchmark tangent_warnings)
+
+# the scene pipeline, and its Open3D 0.16 peer (Debian libopen3d-dev) when Open3D is installed
+add_executable(scene_benchmark scene_benchmark.cpp)
+target_link_libraries(scene_benchmark PRIVATE tangent::perception benchmark::benchmark tangent_warnings)
+target_compile_definitions(scene_benchmark PRIVATE TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(Open3D QUIET)
+if(Open3D_FOUND)
+  # Open3D's headers do not pass our warning set: its own object library, without
+  # tangent_warnings (imported include directories are system includes)
+  add_library(scene_benchmark_open3d OBJECT open3d_pipeline.cpp)
+  target_link_libraries(scene_benchmark_open3d PUBLIC tangent::perception Open3D::Open3D)
+  find_package(OpenMP COMPONENTS CXX QUIET)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(scene_benchmark_open3d PUBLIC OpenMP::OpenMP_CXX)
+    target_compile_definitions(scene_benchmark_open3d PUBLIC TANGENT_BENCH_OPENMP)
+  endif()
+  target_compile_definitions(scene_benchmark PRIVATE TANGENT_BENCH_OPEN3D)
+  target_link_libraries(scene_benchmark PRIVATE scene_benchmark_open3d)
+else()
+  message(STATUS "scene_benchmark: Open3D not found (apt-get install libopen3d-dev), "
+                 "building it without the Open3D comparison")
+endif()

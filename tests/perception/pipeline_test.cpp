@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <random>
 
 namespace tangent::perception {
@@ -124,6 +125,63 @@ TEST(Pipeline, FlyingPixelsAndOutOfRangeDepthsAreRejected) {
   for (Eigen::Index i = 0; i < lifted.points[0].cols(); ++i) EXPECT_NEAR(lifted.points[0](2, i), 0.1, 1e-6);
 }
 
+// The in-mask median is computed incrementally (a window slid along each row); it must give the
+// value a fresh gather-and-select gives at every pixel: ragged masks, holes, image borders, and
+// ids that interleave along a row.
+TEST(Pipeline, InMaskMedianMatchesABruteForceMedian) {
+  const auto cam = downCamera();
+  const int w = cam.model.width, h = cam.model.height;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> depth(0.5f, 0.9f);
+  std::uniform_int_distribution<int> id_of(0, 3);
+  std::bernoulli_distribution hole(0.15);
+  View view;
+  view.depth.width = view.mask.width = w;
+  view.depth.height = view.mask.height = h;
+  view.depth.depth_m.resize(static_cast<std::size_t>(w * h));
+  view.mask.ids.resize(static_cast<std::size_t>(w * h));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const auto i = static_cast<std::size_t>(y * w + x);
+      // blobs of 5 x 4 pixels with random ids, so runs are short and ids interleave
+      std::mt19937 blob(static_cast<unsigned>((y / 4) * 1000 + x / 5));
+      view.mask.ids[i] = static_cast<std::uint32_t>(id_of(blob));
+      view.depth.depth_m[i] = hole(rng) ? 0.0f : depth(rng);
+    }
+  for (const int r : {1, 3}) {
+    PipelineOptions o;
+    o.erode_px = 0;
+    o.discontinuity_abs_m = 10.0;  // keep every pixel: this test is about the median alone
+    o.depth_median_px = r;
+    const LiftedView lifted = liftView(cam, view, o);
+    std::vector<Eigen::Index> next(lifted.ids.size(), 0);
+    std::size_t checked = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const auto i = static_cast<std::size_t>(y * w + x);
+        const std::uint32_t id = view.mask.ids[i];
+        if (id == 0 || !(view.depth.depth_m[i] > 0)) continue;
+        std::vector<float> values;
+        for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
+          for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) {
+            const auto j = static_cast<std::size_t>(yy * w + xx);
+            if (view.mask.ids[j] == id && view.depth.depth_m[j] > 0) values.push_back(view.depth.depth_m[j]);
+          }
+        std::sort(values.begin(), values.end());
+        const float expected =
+            2 * values.size() < static_cast<std::size_t>((2 * r + 1) * (2 * r + 1)) ? view.depth.depth_m[i]
+                                                                                     : values[values.size() / 2];
+        const auto k = static_cast<std::size_t>(std::find(lifted.ids.begin(), lifted.ids.end(), id) - lifted.ids.begin());
+        ASSERT_LT(k, lifted.ids.size());
+        ASSERT_LT(next[k], lifted.points[k].cols());
+        const Eigen::Vector3d p_camera = cam.model.T_base_camera.inverse() * lifted.points[k].col(next[k]++);
+        ASSERT_NEAR(p_camera.z(), expected, 1e-6) << "r " << r << " pixel " << x << ", " << y;
+        ++checked;
+      }
+    EXPECT_GT(checked, static_cast<std::size_t>(w * h / 2));
+  }
+}
+
 TEST(Pipeline, FusesTheSameIdAcrossViews) {
   SceneDescription scene = oneCameraScene();
   scene.cameras.push_back(downCamera());
@@ -163,6 +221,48 @@ TEST(Pipeline, CleaningRemovesStrayPointsAndKeepsTheObject) {
   EXPECT_GE(c.points_base.cols(), n * 97 / 100);
   EXPECT_LT(c.points_base.row(0).maxCoeff(), 0.051);  // every stray point is gone
   EXPECT_LT(c.fit_points.row(0).maxCoeff(), 0.051);
+}
+
+// The outlier removal finds neighbours on a grid; it must keep exactly the points a brute-force
+// evaluation of the same definition keeps (PCL's: mean distance to the k nearest, itself
+// excluded, above mean + 2.5 sample stddev is out), on an uneven cloud with clusters and strays.
+TEST(Pipeline, OutlierRemovalMatchesABruteForceEvaluation) {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  ObjectCloud c;
+  const int n = 1500;
+  c.points_base.resize(3, n);
+  for (int i = 0; i < n; ++i) {
+    const double spread = i % 3 == 0 ? 0.002 : 0.02;  // a dense blob inside a sparse one
+    c.points_base.col(i) = i % 50 == 0 ? Eigen::Vector3d(u(rng), u(rng), u(rng))
+                                       : Eigen::Vector3d(g(rng), g(rng), g(rng)) * spread;
+  }
+  const Eigen::Matrix3Xd raw = c.points_base;
+  PipelineOptions o;
+  o.voxel_m = 0;  // every point is scored, not voxel centroids
+  cleanCloud(&c, o);
+  const int k = o.outlier_neighbours;
+  std::vector<float> scores(n);
+  double sum = 0, sq = 0;
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> d(n);
+    for (int j = 0; j < n; ++j) d[static_cast<std::size_t>(j)] = (raw.col(j) - raw.col(i)).norm();
+    std::sort(d.begin(), d.end());
+    double s = 0;
+    for (int j = 1; j <= k; ++j) s += d[static_cast<std::size_t>(j)];
+    scores[static_cast<std::size_t>(i)] = static_cast<float>(s / k);
+    sum += scores[static_cast<std::size_t>(i)];
+    sq += scores[static_cast<std::size_t>(i)] * scores[static_cast<std::size_t>(i)];
+  }
+  const double threshold = sum / n + o.outlier_stddev * std::sqrt((sq - sum * sum / n) / (n - 1));
+  std::vector<Eigen::Index> kept;
+  for (int i = 0; i < n; ++i)
+    if (scores[static_cast<std::size_t>(i)] <= threshold) kept.push_back(i);
+  ASSERT_LT(kept.size(), static_cast<std::size_t>(n));  // some points are outliers
+  ASSERT_EQ(c.points_base.cols(), static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t j = 0; j < kept.size(); ++j)
+    EXPECT_EQ(c.points_base.col(static_cast<Eigen::Index>(j)), raw.col(kept[j])) << j;
 }
 
 TEST(Pipeline, DetectsTheTablePlaneWithItsNormalTowardsTheCameras) {
@@ -286,13 +386,15 @@ TEST(Pipeline, RunsEndToEndAndSkipsTargetsAndSparseObjects) {
   EXPECT_NEAR(box.center_m.z(), 0.05, 1e-3);
   ASSERT_EQ(r->constraints.planes.size(), 1u);
   // warnings: the 4-pixel speck (id 3) and the declared but unseen ghost
-  bool speck = false, ghost = false;
+  bool speck = false, ghost = false, undeclared = false;
   for (const auto& w : r->warnings) {
     speck |= w.find("obj_3") != std::string::npos && w.find("points") != std::string::npos;
     ghost |= w.find("ghost") != std::string::npos;
+    undeclared |= w.find("mask id 3 is not declared") != std::string::npos;
   }
   EXPECT_TRUE(speck);
   EXPECT_TRUE(ghost);
+  EXPECT_TRUE(undeclared);
   EXPECT_FALSE(runScenePipeline(scene, {}, o));
 }
 
