@@ -15,7 +15,8 @@ tangent_add_test(scene_golden_tests
 set(TANGENT_BIN $<TARGET_FILE:tangent>)
 set(SCENE_SMALL ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_small)
 set(SCENE_WORK ${CMAKE_CURRENT_BINARY_DIR}/scene_cli)
-add_test(NAME cli.scene_small COMMAND ${TANGENT_BIN} scene ${SCENE_SMALL} -o ${SCENE_WORK}/small.yaml --report ${SCENE_WORK}/report)
+add_test(NAME cli.scene_small COMMAND sh -c
+  "mkdir -p '${SCENE_WORK}' && '${TANGENT_BIN}' scene '${SCENE_SMALL}' -o '${SCENE_WORK}/small.yaml' --report '${SCENE_WORK}/report'")
 set_tests_properties(cli.scene_small PROPERTIES PASS_REGULAR_EXPRESSION
   "box +2 +obstacle .*down to table.*2 views, 3 boxes.*wrote .*small.yaml.*wrote report .*2 overlays")
 add_test(NAME cli.scene_small_validates COMMAND ${TANGENT_BIN} validate ${SCENE_WORK}/small.yaml)
