@@ -1,5 +1,7 @@
 #include "tangent/calib/camera_io.hpp"
 
+#include "detail/yaml_util.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -21,48 +23,13 @@ std::string FileError::str() const {
 
 namespace {
 
-// Internal only: thrown inside this file and turned into a FileError at the API boundary.
-struct Failure {
-  YAML::Mark mark;
-  std::string key;
-  std::string message;
-};
-
-[[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& message) {
-  throw Failure{at.IsDefined() ? at.Mark() : YAML::Mark::null_mark(), key, message};
-}
-
-YAML::Node need(const YAML::Node& map, const char* key) {
-  YAML::Node n = map[key];
-  if (!n.IsDefined()) fail(map, key, "missing required key");
-  return n;
-}
-
-double number(const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) fail(n, key, "expected a number");
-  std::string s = n.Scalar();
-  if (!s.empty() && s[0] == '+') s.erase(0, 1);
-  double v = 0;
-  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size())
-    fail(n, key, "expected a number, got '" + n.Scalar() + "'");
-  if (!std::isfinite(v)) fail(n, key, "must be a finite number, got '" + n.Scalar() + "'");
-  return v;
-}
-
-int positiveInt(const YAML::Node& n, const std::string& key) {
-  const double v = number(n, key);
-  if (v != std::floor(v) || v < 1 || v > 1e6) fail(n, key, "expected a positive integer");
-  return static_cast<int>(v);
-}
-
-std::vector<double> numbers(const YAML::Node& n, const std::string& key) {
-  if (!n.IsSequence()) fail(n, key, "expected a list of numbers");
-  std::vector<double> out;
-  for (std::size_t i = 0; i < n.size(); ++i)
-    out.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
-  return out;
-}
+// the reading helpers shared with the board and poses readers (detail/yaml_util.hpp)
+using detail::fail;
+using detail::Failure;
+using detail::need;
+using detail::number;
+using detail::numbers;
+using detail::positiveInt;
 
 // {rows, cols, data} as written by OpenCV (with !!opencv-matrix) and by ROS
 std::vector<double> matrixData(const YAML::Node& n, const std::string& key, int* rows, int* cols) {
