@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-# C is enabled because PCL's config pulls in VTK, which needs MPI's C component on Debian.
+# C is enabled because PCL's config (used by the tests as a reference) pulls in VTK, which needs MPI's C component on Debian.
 project(tangent VERSION 0.1.0 LANGUAGES C CXX)
 
 option(TANGENT_BUILD_TESTS "Build the test suite" ON)

@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_constraints fuzz_spheres fuzz_robot fuzz_scene fuzz_intrinsics)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_constraints fuzz_spheres fuzz_robot fuzz_scene fuzz_intrinsics fuzz_calib)
 
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (bash tools/setup.sh installs it)" >&2; exit 1; }
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -27,7 +27,8 @@ CC=clang CXX=clang++ cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWith
 cmake --build "$build_dir" -j "$jobs" --target "${targets[@]}"
 
 seeds=("$here/data/samples" "$here/data/samples/scene" "$here/data/robots/fr3"
-       "$here/tests/constraints/testdata/malformed" "$here/tests/perception/testdata/malformed")
+       "$here/tests/constraints/testdata/malformed" "$here/tests/perception/testdata/malformed"
+       "$here/data/calib" "$here/tests/calib/testdata")
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export LSAN_OPTIONS=suppressions=$here/tools/lsan.supp

@@ -236,7 +236,8 @@ std::string writeHandEye(const HandEyeCalibration& c) {
                     "\nmethod: " + toString(c.method) + "\n";
   out += std::string(xName(c.setup)) + ": " + matrixText(c.X.matrix()) + "\n";
   out += std::string(yName(c.setup)) + ": " + matrixText(c.Y.matrix()) + "\n";
-  out += "views: " + std::to_string(c.views) + "\n";
+  // optional on read (a hand-written file may not know it): written only when known
+  if (c.views > 0) out += "views: " + std::to_string(c.views) + "\n";
   out += "residuals: {rms_rotation_deg: " + num(c.rms_rotation_deg) + ", rms_translation_mm: " + num(c.rms_translation_mm) + "}\n";
   return out;
 }

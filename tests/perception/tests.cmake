@@ -1,9 +1,15 @@
 # perception tests (included from tests/CMakeLists.txt: paths are relative to tests/)
 # every tests/perception/*_test.cpp belongs to perception_tests (sources mirror perception/src)
 file(GLOB PERCEPTION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/perception/*_test.cpp)
+# PCL is the reference the cleaning and plane stages are checked against (cloud_filters_test.cpp);
+# its config pulls in VTK, which on Debian needs MPI's C component found first
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters sample_consensus segmentation)
 tangent_add_test(perception_tests
   SOURCES ${PERCEPTION_TEST_SOURCES}
-  LIBS tangent::perception)
+  LIBS tangent::perception ${PCL_LIBRARIES})
+target_include_directories(perception_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(perception_tests PRIVATE ${PCL_DEFINITIONS})
 
 # the bundled scenes end to end: golden constraint sets and accuracy against the renderer's
 # ground truth (tests/golden/scenes/*.yaml; regenerate with TANGENT_UPDATE_GOLDEN=1)

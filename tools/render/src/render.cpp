@@ -320,7 +320,7 @@ Result<RenderSummary> renderScene(const RenderSpec& spec, const std::string& out
           PngImage mask{W, H, PngKind::kGray8, std::vector<std::uint16_t>(n, 0), {}};
           for (std::size_t i = 0; i < n; ++i)
             if (view.ids[i] == o.id) mask.samples[i] = 255;
-          char id[16];
+          char id[32];
           std::snprintf(id, sizeof id, "%03lld", o.id);
           d = write(layout == MaskLayout::kBinary ? name + "/masks/" + frame + "/" + id + ".png"
                                                   : name + "/masks/" + id + "/" + frame + ".png",

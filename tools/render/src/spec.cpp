@@ -428,9 +428,9 @@ Result<RenderSpec> parseRenderSpec(const std::string& text, const std::string& f
         } else {
           spec.frames.clear();
           for (long long i = 0; i < *v; ++i) {
-            char name[16];
-            std::snprintf(name, sizeof name, "%06lld", i);
-            spec.frames.push_back(name);
+            // zero-padded to six digits, like the frame names of recorded datasets
+            std::string name = std::to_string(i);
+            spec.frames.push_back(std::string(name.size() < 6 ? 6 - name.size() : 0, '0') + name);
           }
         }
       }
