@@ -13,6 +13,7 @@
 #include <set>
 
 #include "cli_common.hpp"
+#include "tangent/constraints/detail/yaml_writer.hpp"
 #include "tangent/calib.hpp"
 
 namespace tangent::tools {
@@ -29,11 +30,8 @@ T orFail(std::variant<T, FileError> v) {
   return std::get<T>(std::move(v));
 }
 
-std::string num(double v) {
-  std::array<char, 64> buf{};
-  auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v == 0 ? 0.0 : v);
-  return std::string(buf.data(), ec == std::errc() ? ptr : buf.data());
-}
+// numbers and matrices in the same shortest round-trip form as every other writer of ours
+std::string num(double v) { return tangent::detail::yamlNumber(v); }
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -41,15 +39,7 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-std::string matrixText(const Eigen::Matrix4d& T) {
-  std::string out = "[";
-  for (int r = 0; r < 4; ++r) {
-    out += r ? ", [" : "[";
-    for (int c = 0; c < 4; ++c) out += (c ? ", " : "") + num(T(r, c));
-    out += "]";
-  }
-  return out + "]";
-}
+std::string matrixText(const Eigen::Matrix4d& T) { return tangent::detail::yamlMatrix(T); }
 
 void writeText(const std::string& path, const std::string& text, const std::string& option) {
   if (const std::string why = writeTextAtomic(path, text); !why.empty()) fail(path + ":0:0: " + option + ": " + why);
