@@ -66,6 +66,16 @@ void setDistortion(CameraModel* cam, const std::vector<double>& d, const YAML::N
   for (std::size_t i = 0; i < std::min<std::size_t>(5, d.size()); ++i) cam->distortion[i] = d[i];
 }
 
+// cv::fisheye's k1, k2, k3, k4: exactly four
+void setFisheye(CameraModel* cam, const std::vector<double>& d, const YAML::Node& at, const std::string& key) {
+  if (d.size() != 4)
+    fail(at, key, "the fisheye (equidistant) model has 4 coefficients k1, k2, k3, k4, got " + std::to_string(d.size()));
+  cam->distortion_model = DistortionModel::kFisheye;
+  cam->distortion = {d[0], d[1], d[2], d[3], 0.0};
+}
+
+bool isFisheyeName(const std::string& m) { return m == "fisheye" || m == "equidistant"; }
+
 void checkCamera(const CameraModel& cam, const YAML::Node& root) {
   const std::string why = cam.check();
   if (!why.empty()) fail(root, "", why);
@@ -83,15 +93,17 @@ CameraModel readTangent(const YAML::Node& root) {
   if (kv.size() != 9) fail(k, "K", "expected 9 numbers (row-major 3x3), got " + std::to_string(kv.size()));
   cam.K = matrixK(kv);
   if (const YAML::Node d = root["distortion"]; d.IsDefined() && !d.IsNull()) {
-    if (!d.IsMap()) fail(d, "distortion", "expected {model: plumb_bob, coeffs: [...]}");
+    if (!d.IsMap()) fail(d, "distortion", "expected {model: plumb_bob|fisheye, coeffs: [...]}");
     const YAML::Node model = need(d, "model");
     const std::string m = model.IsScalar() ? model.Scalar() : "";
     if (m == "none") {
     } else if (m == "plumb_bob") {
       setDistortion(&cam, numbers(need(d, "coeffs"), "distortion.coeffs"), d["coeffs"],
                     "distortion.coeffs");
+    } else if (isFisheyeName(m)) {
+      setFisheye(&cam, numbers(need(d, "coeffs"), "distortion.coeffs"), d["coeffs"], "distortion.coeffs");
     } else {
-      fail(model, "distortion.model", "unknown model '" + m + "' (expected plumb_bob or none)");
+      fail(model, "distortion.model", "unknown model '" + m + "' (expected plumb_bob, fisheye or none)");
     }
   }
   if (const YAML::Node t = root["T_base_camera"]; t.IsDefined()) {
@@ -125,16 +137,25 @@ CameraModel readOpenCvOrRos(const YAML::Node& root, bool ros) {
   const auto kv = matrixData(k, "camera_matrix", &rows, &cols);
   if (rows != 3 || cols != 3) fail(k, "camera_matrix", "must be 3x3");
   cam.K = matrixK(kv);
+  // ROS names the model; OpenCV's calibration sample writes fisheye_model: 1 beside a 4x1 vector
+  bool fisheye = false;
   if (ros) {
     const YAML::Node model = root["distortion_model"];
     const std::string m = model.IsDefined() && model.IsScalar() ? model.Scalar() : "plumb_bob";
-    if (m != "plumb_bob" && m != "rational_polynomial")
+    fisheye = isFisheyeName(m);
+    if (!fisheye && m != "plumb_bob" && m != "rational_polynomial")
       fail(model, "distortion_model",
-           "unsupported distortion model '" + m + "' (plumb_bob or rational_polynomial with zero extra terms)");
+           "unsupported distortion model '" + m +
+               "' (plumb_bob, rational_polynomial with zero extra terms, or equidistant)");
+  } else if (const YAML::Node f = root["fisheye_model"]; f.IsDefined()) {
+    fisheye = number(f, "fisheye_model") != 0;
   }
   if (const YAML::Node d = root["distortion_coefficients"]; d.IsDefined()) {
-    setDistortion(&cam, matrixData(d, "distortion_coefficients", &rows, &cols), d,
-                  "distortion_coefficients");
+    const std::vector<double> coeffs = matrixData(d, "distortion_coefficients", &rows, &cols);
+    if (fisheye)
+      setFisheye(&cam, coeffs, d, "distortion_coefficients");
+    else
+      setDistortion(&cam, coeffs, d, "distortion_coefficients");
   }
   checkCamera(cam, root);
   return cam;
@@ -216,6 +237,10 @@ std::string writeIntrinsics(const CameraModel& cam, IntrinsicsFormat format) {
   Eigen::Matrix<double, 3, 3, Eigen::RowMajor> Kr = cam.K;
   K = Kr.data();
   const double* d = cam.distortion.data();
+  const bool fisheye = cam.distortion_model == DistortionModel::kFisheye;
+  // a pinhole camera is written with five zeros in OpenCV's and ROS's files, as their tools do
+  const std::size_t n_coeffs = static_cast<std::size_t>(cam.coefficientCount());
+  const std::size_t n_written = fisheye ? 4 : 5;
   switch (format) {
     case IntrinsicsFormat::kTangent: {
       out << "format: tangent/camera\nversion: 1\n";
@@ -223,7 +248,7 @@ std::string writeIntrinsics(const CameraModel& cam, IntrinsicsFormat format) {
       out << "width: " << cam.width << "\nheight: " << cam.height << "\n";
       out << "K: " << list(K, 9) << "\n";
       out << "distortion: {model: " << toString(cam.distortion_model);
-      if (cam.distortion_model == DistortionModel::kPlumbBob) out << ", coeffs: " << list(d, 5);
+      if (n_coeffs > 0) out << ", coeffs: " << list(d, n_coeffs);
       out << "}\n";
       Eigen::Matrix<double, 4, 4, Eigen::RowMajor> T = cam.T_base_camera.matrix();
       out << "T_base_camera: [";
@@ -234,8 +259,9 @@ std::string writeIntrinsics(const CameraModel& cam, IntrinsicsFormat format) {
     case IntrinsicsFormat::kOpenCv:
       out << "%YAML:1.0\n---\nimage_width: " << cam.width << "\nimage_height: " << cam.height
           << "\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: "
-          << list(K, 9) << "\ndistortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n"
-          << "   dt: d\n   data: " << list(d, 5) << "\n";
+          << list(K, 9) << "\ndistortion_coefficients: !!opencv-matrix\n   rows: " << n_written
+          << "\n   cols: 1\n   dt: d\n   data: " << list(d, n_written) << "\n";
+      if (fisheye) out << "fisheye_model: 1\n";
       break;
     case IntrinsicsFormat::kRosCameraInfo: {
       const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -243,8 +269,9 @@ std::string writeIntrinsics(const CameraModel& cam, IntrinsicsFormat format) {
       out << "image_width: " << cam.width << "\nimage_height: " << cam.height
           << "\ncamera_name: " << quoted(cam.name.empty() ? "camera" : cam.name)
           << "\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: " << list(K, 9)
-          << "\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: "
-          << list(d, 5) << "\nrectification_matrix:\n  rows: 3\n  cols: 3\n  data: " << list(R, 9)
+          << "\ndistortion_model: " << (fisheye ? "equidistant" : "plumb_bob")
+          << "\ndistortion_coefficients:\n  rows: 1\n  cols: " << n_written << "\n  data: "
+          << list(d, n_written) << "\nrectification_matrix:\n  rows: 3\n  cols: 3\n  data: " << list(R, 9)
           << "\nprojection_matrix:\n  rows: 3\n  cols: 4\n  data: " << list(P, 12) << "\n";
       break;
     }

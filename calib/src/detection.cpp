@@ -250,11 +250,14 @@ void refineCharucoCorners(const BoardSpec& board, const cv::Mat& img, const std:
       const cv::Mat Hn = cv::findHomography(board_pts, image_pts, 0);
       if (Hn.empty()) continue;
       cv::perspectiveTransform(in, out, Hn);
-      limit = 0.5;
+      // a homography cannot follow lens curvature, whose share grows with the square size in
+      // pixels (a fisheye board seen close bends by a pixel or more over two squares); a corner
+      // that slid onto a marker corner is off by the gap to the marker, 13% of a square here
+      limit = std::max(0.5, 0.05 * square_px);
     } else if (board_pts.size() == 3) {
       const cv::Mat A = cv::getAffineTransform(board_pts, image_pts);
       cv::transform(in, out, A);
-      limit = 1.0 + 0.02 * square_px;  // an affine map ignores perspective
+      limit = 1.0 + 0.05 * square_px;  // an affine map ignores perspective and curvature
     } else {
       continue;  // an isolated corner cannot be checked: leave it out
     }
@@ -287,7 +290,10 @@ BoardDetection detectBoard(const BoardSpec& board, const Image8& gray, const Det
   std::vector<int> ids;
   if (board.type == BoardType::kChessboard) {
     const cv::Size pattern(board.cornersX(), board.cornersY());
-    if (!cv::findChessboardCorners(img, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+    // FAST_CHECK: a cheap pre-test for a chessboard-like pattern before the quad search, which
+    // otherwise spends seconds on strongly curved (fisheye) boards; same corners when found
+    if (!cv::findChessboardCorners(img, pattern, corners,
+                                   cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
       d.reason = "board not found";
       return d;
     }

@@ -124,6 +124,7 @@ Eigen::Matrix3d randomRotation(double sigma_rad, std::mt19937& rng) {
 bool sheetInside(const BoardSpec& board, const CameraModel& camera, const Eigen::Isometry3d& T_camera_board,
                  double margin_px) {
   const double b = board.borderM(), w = board.squares_x * board.square_size_m, h = board.squares_y * board.square_size_m;
+  const double max_tan = camera.distortion_model == DistortionModel::kFisheye ? std::tan(65 * M_PI / 180) : 0.85;
   // the sheet's outline, densely, so barrel distortion cannot push an edge midpoint outside
   for (int k = 0; k <= 40; ++k) {
     const double t = k / 40.0;
@@ -131,8 +132,9 @@ bool sheetInside(const BoardSpec& board, const CameraModel& camera, const Eigen:
                                      Eigen::Vector3d(-b, -b + t * (h + 2 * b), 0), Eigen::Vector3d(w + b, -b + t * (h + 2 * b), 0)}) {
       const Eigen::Vector3d pc = T_camera_board * p;
       if (pc.z() < 0.05) return false;
-      // beyond the lens' useful field the distortion polynomial folds back: stay within 40 deg
-      if (std::hypot(pc.x(), pc.y()) > 0.85 * pc.z()) return false;
+      // beyond the lens' useful field a plumb-bob polynomial folds back: stay within 40 deg of
+      // the axis; a fisheye is made for the wide field, so its boards may reach 65 deg
+      if (std::hypot(pc.x(), pc.y()) > max_tan * pc.z()) return false;
       const auto px = camera.project(pc);
       if (!px || px->x() < margin_px || px->y() < margin_px || px->x() > camera.width - 1 - margin_px ||
           px->y() > camera.height - 1 - margin_px)

@@ -6,6 +6,7 @@
 #include "tangent/calib/camera_io.hpp"
 #include "tangent/constraints/detail/yaml_reader.hpp"
 #include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/perception/detail/distortion_yaml.hpp"
 
 namespace tangent::perception {
 namespace {
@@ -13,33 +14,6 @@ namespace {
 namespace fs = std::filesystem;
 using detail::YamlNode;
 using detail::YamlReader;
-
-bool readDistortion(YamlReader& r, const YamlNode& n, calib::CameraModel* cam) {
-  if (!r.expectMap(n)) return false;
-  const YamlNode model = r.required(n, "model");
-  auto m = r.string(model);
-  if (!m) return false;
-  if (*m == "none") {
-    cam->distortion_model = calib::DistortionModel::kNone;
-    return true;
-  }
-  if (*m != "plumb_bob") {
-    r.error(model, "unknown distortion model '" + *m + "' (expected plumb_bob or none)");
-    return false;
-  }
-  const YamlNode coeffs = r.required(n, "coeffs");
-  if (coeffs.present() && coeffs.node.IsSequence() && coeffs.node.size() == 4) {
-    auto c = r.numbers(coeffs, 4);  // k3 omitted: zero
-    if (!c) return false;
-    cam->distortion = {(*c)[0], (*c)[1], (*c)[2], (*c)[3], 0.0};
-  } else {
-    auto c = r.numbers(coeffs, 5);
-    if (!c) return false;
-    cam->distortion = {(*c)[0], (*c)[1], (*c)[2], (*c)[3], (*c)[4]};
-  }
-  cam->distortion_model = calib::DistortionModel::kPlumbBob;
-  return true;
-}
 
 std::optional<SceneCamera> readCamera(YamlReader& r, const YamlNode& n, const std::string& root_dir) {
   if (!r.expectMap(n)) return std::nullopt;
@@ -93,7 +67,7 @@ std::optional<SceneCamera> readCamera(YamlReader& r, const YamlNode& n, const st
         }
       }
     }
-    if (auto d = r.optional(n, "distortion"); d.present()) readDistortion(r, d, &cam.model);
+    if (auto d = r.optional(n, "distortion"); d.present()) readCameraDistortion(r, d, &cam.model);
   }
   if (auto v = r.positive(r.required(n, "depth_scale"))) cam.depth_scale_m = *v;
   if (auto T = r.transform(r.required(n, "T_base_camera"))) cam.model.T_base_camera = *T;
@@ -230,10 +204,7 @@ std::string writeSceneDescription(const SceneDescription& scene) {
     } else {
       out.field("K", yamlList({m.K(0, 0), m.K(0, 1), m.K(0, 2), m.K(1, 0), m.K(1, 1), m.K(1, 2),
                                m.K(2, 0), m.K(2, 1), m.K(2, 2)}));
-      if (m.distortion_model == calib::DistortionModel::kPlumbBob)
-        out.field("distortion",
-                  "{model: plumb_bob, coeffs: " +
-                      yamlList(std::vector<double>(m.distortion.begin(), m.distortion.end())) + "}");
+      if (const std::string d = cameraDistortionYaml(m); !d.empty()) out.field("distortion", d);
     }
     out.field("depth_scale", yamlNumber(cam.depth_scale_m));
     out.field("T_base_camera", yamlMatrix(m.T_base_camera.matrix()));

@@ -17,6 +17,18 @@ inline CameraModel trueCamera() {
   return c;
 }
 
+// a 848x800 fisheye of about 160 degrees (the parameters of a typical tracking camera)
+inline CameraModel fisheyeCamera() {
+  CameraModel c;
+  c.name = "fisheye";
+  c.width = 848;
+  c.height = 800;
+  c.K << 286.2, 0, 421.6, 0, 286.4, 399.3, 0, 0, 1;
+  c.distortion_model = DistortionModel::kFisheye;
+  c.distortion = {-0.0081, 0.0452, -0.0418, 0.0079, 0.0};
+  return c;
+}
+
 inline BoardSpec charuco() {
   BoardSpec b;
   b.type = BoardType::kCharuco;

@@ -47,6 +47,53 @@ TEST(CameraIo, EveryFormatRoundTrips) {
   }
 }
 
+CameraModel fisheyeSample() {
+  CameraModel c = sample();
+  c.name = "tracking";
+  c.width = 848;
+  c.height = 800;
+  c.K << 286.1875, 0, 421.5, 0, 286.40625, 399.25, 0, 0, 1;
+  c.distortion_model = DistortionModel::kFisheye;
+  c.distortion = {-0.0081, 0.0452, -0.0418, 0.0079, 0.0};
+  return c;
+}
+
+TEST(CameraIo, FisheyeRoundTripsInEveryFormat) {
+  for (auto format : {IntrinsicsFormat::kTangent, IntrinsicsFormat::kOpenCv, IntrinsicsFormat::kRosCameraInfo}) {
+    const CameraModel c = fisheyeSample();
+    const std::string text = writeIntrinsics(c, format);
+    const CameraModel back = ok(parseIntrinsics(text, "cam.yaml"));
+    EXPECT_EQ(back.K, c.K) << text;
+    EXPECT_EQ(back.distortion_model, DistortionModel::kFisheye) << text;
+    EXPECT_EQ(back.distortion, c.distortion) << text;
+  }
+  // each format names the model the way its own tools do
+  EXPECT_THAT(writeIntrinsics(fisheyeSample(), IntrinsicsFormat::kTangent),
+              HasSubstr("distortion: {model: fisheye, coeffs: [-0.0081, 0.0452, -0.0418, 0.0079]}"));
+  EXPECT_THAT(writeIntrinsics(fisheyeSample(), IntrinsicsFormat::kOpenCv), HasSubstr("rows: 4\n   cols: 1"));
+  EXPECT_THAT(writeIntrinsics(fisheyeSample(), IntrinsicsFormat::kOpenCv), HasSubstr("fisheye_model: 1"));
+  EXPECT_THAT(writeIntrinsics(fisheyeSample(), IntrinsicsFormat::kRosCameraInfo), HasSubstr("distortion_model: equidistant"));
+}
+
+TEST(CameraIo, OpenCvFourCoefficientsArePlumbBobUnlessMarkedFisheye) {
+  const std::string head =
+      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n"
+      "   cols: 3\n   dt: d\n   data: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n"
+      "distortion_coefficients: !!opencv-matrix\n   rows: 4\n   cols: 1\n   dt: d\n   data: [0.1, 0.01, 0.001, 0.0001]\n";
+  const CameraModel plumb = ok(parseIntrinsics(head, "cv.yaml"));
+  EXPECT_EQ(plumb.distortion_model, DistortionModel::kPlumbBob);
+  EXPECT_EQ(plumb.distortion[4], 0.0);
+  const CameraModel fish = ok(parseIntrinsics(head + "fisheye_model: 1\n", "cv.yaml"));
+  EXPECT_EQ(fish.distortion_model, DistortionModel::kFisheye);
+  EXPECT_EQ(fish.distortion[3], 0.0001);
+  // the tangent format reads ROS's and Kalibr's name for the model too
+  const CameraModel named = ok(parseIntrinsics(
+      "format: tangent/camera\nversion: 1\nwidth: 640\nheight: 480\nK: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n"
+      "distortion: {model: equidistant, coeffs: [0.1, 0, 0, 0]}\n",
+      "ours.yaml"));
+  EXPECT_EQ(named.distortion_model, DistortionModel::kFisheye);
+}
+
 TEST(CameraIo, TangentFormatKeepsThePose) {
   CameraModel c = sample();
   c.T_base_camera.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
@@ -79,10 +126,27 @@ TEST(CameraIo, MalformedFilesNameLineAndKey) {
   {
     const FileError e = bad(parseIntrinsics(
         "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n"
-        "distortion_model: equidistant\n",
+        "distortion_model: omni\n",
         "ros.yaml"));
     EXPECT_EQ(e.line, 7);
-    EXPECT_THAT(e.message, HasSubstr("unsupported distortion model 'equidistant'"));
+    EXPECT_THAT(e.message, HasSubstr("unsupported distortion model 'omni'"));
+  }
+  {  // an equidistant (fisheye) camera_info with plumb-bob's five coefficients
+    const FileError e = bad(parseIntrinsics(
+        "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n"
+        "distortion_model: equidistant\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [0.1, 0, 0, 0, 0]\n",
+        "ros.yaml"));
+    EXPECT_EQ(e.line, 9);  // where the coefficient map starts
+    EXPECT_EQ(e.key, "distortion_coefficients");
+    EXPECT_THAT(e.message, HasSubstr("4 coefficients k1, k2, k3, k4, got 5"));
+  }
+  {
+    const FileError e = bad(parseIntrinsics(
+        "format: tangent/camera\nversion: 1\nwidth: 640\nheight: 480\nK: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n"
+        "distortion:\n  model: fisheye\n  coeffs: [0.1, 0.2, 0.3]\n",
+        "ours.yaml"));
+    EXPECT_EQ(e.line, 8);
+    EXPECT_EQ(e.key, "distortion.coeffs");
   }
   {
     const FileError e = bad(parseIntrinsics(

@@ -17,6 +17,7 @@ namespace {
 using ::testing::HasSubstr;
 using testing::charuco;
 using testing::chessboard;
+using testing::fisheyeCamera;
 using testing::trueCamera;
 
 struct Rendered {
@@ -25,10 +26,10 @@ struct Rendered {
 };
 
 // renders `count` noisy, blurred, unevenly lit views and detects the board in each
-Rendered renderAndDetect(const BoardSpec& board, int count, unsigned seed) {
-  const CameraModel cam = trueCamera();
+Rendered renderAndDetect(const BoardSpec& board, int count, unsigned seed, const CameraModel& cam = trueCamera(),
+                         double min_distance_m = 0.35, double max_distance_m = 0.75, int may_miss = 0) {
   std::mt19937 rng(seed);
-  const auto poses = sampleBoardViews(board, cam, count, 0.35, 0.75, 45 * M_PI / 180, 5, rng);
+  const auto poses = sampleBoardViews(board, cam, count, min_distance_m, max_distance_m, 45 * M_PI / 180, 5, rng);
   EXPECT_EQ(static_cast<int>(poses.size()), count);
   const BoardTexture tex(board);
   Rendered out;
@@ -44,7 +45,13 @@ Rendered renderAndDetect(const BoardSpec& board, int count, unsigned seed) {
     o.seed = seed * 100 + static_cast<unsigned>(i);
     const Image8 img = renderBoardView(tex, cam, poses[i], o);
     auto d = detectBoard(board, img, DetectOptions{}, "view" + std::to_string(i));
-    EXPECT_TRUE(d.ok) << d.image << ": " << d.reason;
+    if (may_miss == 0) {
+      EXPECT_TRUE(d.ok) << d.image << ": " << d.reason << " at " << poses[i].translation().transpose();
+    }
+    if (!d.ok) {
+      --may_miss;
+      EXPECT_GE(may_miss, 0) << "too many views without a detection; last: " << d.image << ": " << d.reason;
+    }
     const auto truth = projectCorners(board, cam, poses[i]);
     for (std::size_t k = 0; k < d.ids.size(); ++k) {
       const double e2 = (d.corners_px[k] - *truth[static_cast<std::size_t>(d.ids[k])]).squaredNorm();
@@ -57,8 +64,7 @@ Rendered renderAndDetect(const BoardSpec& board, int count, unsigned seed) {
   return out;
 }
 
-void expectWithinHalfPercent(const CameraModel& got) {
-  const CameraModel truth = trueCamera();
+void expectWithinHalfPercent(const CameraModel& got, const CameraModel& truth = trueCamera()) {
   EXPECT_LT(std::abs(got.fx() / truth.fx() - 1), 0.005) << got.fx();
   EXPECT_LT(std::abs(got.fy() / truth.fy() - 1), 0.005) << got.fy();
   EXPECT_LT(std::abs(got.cx() / truth.cx() - 1), 0.005) << got.cx();
@@ -133,6 +139,95 @@ TEST(Intrinsics, ReportedRmsMatchesInjectedCornerNoise) {
     for (const auto& v : cal.views) per_view += v.rms_px * v.rms_px * v.corners;
     EXPECT_NEAR(std::sqrt(per_view / points), cal.rms_px, 1e-6);
   }
+}
+
+// Largest pixel distance between the two cameras' projections of the same rays, over the
+// part of the field the board views covered (what matters for lifting and PnP, where the
+// coefficients alone are not comparable one by one).
+double worstProjectionDifferencePx(const CameraModel& a, const CameraModel& b, double max_angle_rad) {
+  double worst = 0;
+  for (double theta = 0; theta <= max_angle_rad; theta += max_angle_rad / 20)
+    for (double phi = 0; phi < 2 * M_PI; phi += M_PI / 12) {
+      const Eigen::Vector3d ray(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      worst = std::max(worst, (*a.project(ray) - *b.project(ray)).norm());
+    }
+  return worst;
+}
+
+void expectFisheyeRecovered(const IntrinsicsResult& cal, const Rendered& r, const char* what) {
+  const CameraModel truth = fisheyeCamera();
+  std::printf("%s: fx %.3f (%.4f%%) fy %.3f (%.4f%%) cx %.3f (%.4f%%) cy %.3f (%.4f%%) k %.4f %.4f %.4f %.4f, rms %.4f px, "
+              "true corner error %.4f px, worst projection difference to 50 deg %.3f px\n",
+              what, cal.camera.fx(), 100 * (cal.camera.fx() / truth.fx() - 1), cal.camera.fy(),
+              100 * (cal.camera.fy() / truth.fy() - 1), cal.camera.cx(), 100 * (cal.camera.cx() / truth.cx() - 1),
+              cal.camera.cy(), 100 * (cal.camera.cy() / truth.cy() - 1), cal.camera.distortion[0], cal.camera.distortion[1],
+              cal.camera.distortion[2], cal.camera.distortion[3], cal.rms_px, r.true_error_rms_px,
+              worstProjectionDifferencePx(cal.camera, truth, 50 * M_PI / 180));
+  EXPECT_EQ(cal.camera.distortion_model, DistortionModel::kFisheye);
+  EXPECT_EQ(cal.camera.distortion[4], 0.0);
+  expectWithinHalfPercent(cal.camera, truth);
+  EXPECT_LT(worstProjectionDifferencePx(cal.camera, truth, 50 * M_PI / 180), 0.5);
+  EXPECT_GT(cal.rms_px, 0.6 * r.true_error_rms_px);
+  EXPECT_LT(cal.rms_px, 1.1 * r.true_error_rms_px);
+}
+
+TEST(Intrinsics, FisheyeCharucoRecoversKWithinHalfPercentFromNoisyImages) {
+  const BoardSpec board = charuco();
+  // where a fisheye squeezes the board near the edge of its field, a few views go undetected,
+  // as in a real session; the calibration must stand on the rest
+  const Rendered r = renderAndDetect(board, 18, 21, fisheyeCamera(), 0.18, 0.32, 3);
+  IntrinsicsOptions options;
+  options.model = DistortionModel::kFisheye;
+  auto result = calibrateIntrinsics(board, r.detections, options, "views");
+  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
+  expectFisheyeRecovered(std::get<IntrinsicsResult>(result), r, "fisheye charuco");
+}
+
+TEST(Intrinsics, FisheyeChessboardRecoversKWithinHalfPercentFromNoisyImages) {
+  const BoardSpec board = chessboard();
+  const Rendered r = renderAndDetect(board, 12, 22, fisheyeCamera(), 0.18, 0.32, 3);
+  IntrinsicsOptions options;
+  options.model = DistortionModel::kFisheye;
+  auto result = calibrateIntrinsics(board, r.detections, options, "views");
+  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
+  expectFisheyeRecovered(std::get<IntrinsicsResult>(result), r, "fisheye chessboard");
+}
+
+TEST(Intrinsics, FisheyeOptionsThatDoNotApplyAreRefused) {
+  std::vector<BoardDetection> views;  // the option check comes after the view count, so give views
+  const BoardSpec board = charuco();
+  const CameraModel cam = fisheyeCamera();
+  std::mt19937 rng(3);
+  for (const auto& T : sampleBoardViews(board, cam, 6, 0.2, 0.4, 0.6, 5, rng)) {
+    BoardDetection d;
+    d.ok = true;
+    d.width = cam.width;
+    d.height = cam.height;
+    const auto truth = projectCorners(board, cam, T);
+    for (int id = 0; id < board.cornerCount(); ++id) {
+      d.ids.push_back(id);
+      d.corners_px.push_back(*truth[static_cast<std::size_t>(id)]);
+    }
+    views.push_back(d);
+  }
+  IntrinsicsOptions o;
+  o.model = DistortionModel::kFisheye;
+  o.fix_tangential = true;
+  auto r = calibrateIntrinsics(board, views, o, "views");
+  ASSERT_TRUE(std::holds_alternative<FileError>(r));
+  EXPECT_THAT(std::get<FileError>(r).message, HasSubstr("tangential"));
+  o.fix_tangential = false;
+  o.model = DistortionModel::kNone;
+  r = calibrateIntrinsics(board, views, o, "views");
+  ASSERT_TRUE(std::holds_alternative<FileError>(r));
+  EXPECT_THAT(std::get<FileError>(r).message, HasSubstr("distortion model"));
+  // exact corners: the fisheye fit reproduces the camera to rounding, with k3 and k4 held at 0
+  o.model = DistortionModel::kFisheye;
+  o.fix_k3 = true;
+  r = calibrateIntrinsics(board, views, o, "views");
+  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(r)) << std::get<FileError>(r).str();
+  EXPECT_EQ(std::get<IntrinsicsResult>(r).camera.distortion[2], 0.0);
+  EXPECT_EQ(std::get<IntrinsicsResult>(r).camera.distortion[3], 0.0);
 }
 
 TEST(Intrinsics, TooFewViewsSaysHowManyAreNeededAndFound) {
@@ -226,6 +321,41 @@ TEST(Intrinsics, BoardPoseFromADetection) {
   EXPECT_LT(rms, 0.1);
   BoardDetection none;
   EXPECT_FALSE(boardPose(board, cam, none, &got, &rms));
+}
+
+// the fisheye path (IPPE on undistorted corners, then LM through the model): exact on exact
+// corners, including boards far off the axis where a pinhole PnP on the raw corners would fail,
+// and within the detection error on rendered views
+TEST(Intrinsics, BoardPoseThroughTheFisheyeModel) {
+  const BoardSpec board = charuco();
+  const CameraModel cam = fisheyeCamera();
+  std::mt19937 rng(8);
+  for (const auto& T : sampleBoardViews(board, cam, 12, 0.2, 0.6, 0.8, 5, rng)) {
+    BoardDetection exact;
+    exact.ok = true;
+    const auto truth = projectCorners(board, cam, T);
+    for (int id = 0; id < board.cornerCount(); ++id) {
+      exact.ids.push_back(id);
+      exact.corners_px.push_back(*truth[static_cast<std::size_t>(id)]);
+    }
+    Eigen::Isometry3d got;
+    double rms = 0;
+    ASSERT_TRUE(boardPose(board, cam, exact, &got, &rms));
+    // the corners pass through OpenCV's float points: exact to float rounding (1e-5 px)
+    EXPECT_LT((got.translation() - T.translation()).norm(), 1e-6);
+    EXPECT_LT(Eigen::AngleAxisd(got.linear().transpose() * T.linear()).angle(), 2e-6);
+    EXPECT_LT(rms, 1e-4);
+  }
+  for (const auto& T : sampleBoardViews(board, cam, 3, 0.25, 0.3, 0.5, 5, rng)) {
+    const auto d = detectBoard(board, renderBoardView(BoardTexture(board), cam, T, SyntheticOptions{}), {});
+    ASSERT_TRUE(d.ok) << d.reason;
+    Eigen::Isometry3d got;
+    double rms = 0;
+    ASSERT_TRUE(boardPose(board, cam, d, &got, &rms));
+    EXPECT_LT((got.translation() - T.translation()).norm(), 0.002);
+    EXPECT_LT(Eigen::AngleAxisd(got.linear().transpose() * T.linear()).angle(), 0.5 * M_PI / 180);
+    EXPECT_LT(rms, 0.3);
+  }
 }
 
 }  // namespace

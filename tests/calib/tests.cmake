@@ -55,6 +55,28 @@ set_tests_properties(calib.cli.extrinsics PROPERTIES FIXTURES_REQUIRED "calib_da
 add_test(NAME calib.cli.scene_validates COMMAND ${CALIB_BIN} validate ${CALIB_OUT}/scene.yaml)
 set_tests_properties(calib.cli.scene_validates PROPERTIES FIXTURES_REQUIRED calib_scene PASS_REGULAR_EXPRESSION "^ok\n$")
 
+# the same chain with a fisheye as the calibrated camera: --model fisheye in synth and intrinsics,
+# the fisheye camera file in all three formats, and hand-eye through the fisheye model
+add_test(NAME calib.cli.synth_fisheye COMMAND ${CALIB_BIN} calib synth --board ${CALIB_BOARD} --model fisheye --views 14
+  --cameras 2 --frames 3 --seed 5 -o ${CALIB_OUT}/fisheye)
+set_tests_properties(calib.cli.synth_fisheye PROPERTIES FIXTURES_SETUP calib_fisheye_data PASS_REGULAR_EXPRESSION
+  "wrote 15 intrinsics images, 14 hand-eye images")
+add_test(NAME calib.cli.intrinsics_fisheye COMMAND ${CALIB_BIN} calib intrinsics --model fisheye
+  --images ${CALIB_OUT}/fisheye/intrinsics --board ${CALIB_BOARD} -o ${CALIB_OUT}/fisheye_cam0.yaml
+  --opencv ${CALIB_OUT}/fisheye_cam0_opencv.yaml --ros ${CALIB_OUT}/fisheye_cam0_ros.yaml)
+set_tests_properties(calib.cli.intrinsics_fisheye PROPERTIES FIXTURES_REQUIRED calib_fisheye_data
+  FIXTURES_SETUP calib_fisheye_intrinsics PASS_REGULAR_EXPRESSION
+  "views used: ([89]|1[0-4]) of 15\nfx 28[5-7][.][0-9]+  fy 28[5-7][.][0-9]+  cx 42[0-3][.][0-9]+  cy (39[89]|40[01])[.][0-9]+\nfisheye distortion \\(k1 k2 k3 k4\\): [-0-9. ]+\nRMS reprojection error: 0[.][0-9]+ px")
+add_test(NAME calib.cli.intrinsics_fisheye_outputs COMMAND sh -c
+  "'${CALIB_BIN}' validate '${CALIB_OUT}/fisheye_cam0.yaml' '${CALIB_OUT}/fisheye_cam0_opencv.yaml' '${CALIB_OUT}/fisheye_cam0_ros.yaml' && grep -h 'model: fisheye\\|fisheye_model: 1\\|distortion_model: equidistant' '${CALIB_OUT}/fisheye_cam0.yaml' '${CALIB_OUT}/fisheye_cam0_opencv.yaml' '${CALIB_OUT}/fisheye_cam0_ros.yaml'")
+set_tests_properties(calib.cli.intrinsics_fisheye_outputs PROPERTIES FIXTURES_REQUIRED calib_fisheye_intrinsics
+  PASS_REGULAR_EXPRESSION "^ok\ndistortion: {model: fisheye, coeffs: [^\n]+}\nfisheye_model: 1\ndistortion_model: equidistant\n$")
+add_test(NAME calib.cli.handeye_fisheye COMMAND ${CALIB_BIN} calib handeye --images ${CALIB_OUT}/fisheye/handeye
+  --poses ${CALIB_OUT}/fisheye/handeye/poses.yaml --intrinsics ${CALIB_OUT}/fisheye_cam0.yaml --board ${CALIB_BOARD}
+  --setup eye-to-hand --method park -o ${CALIB_OUT}/fisheye_handeye.yaml)
+set_tests_properties(calib.cli.handeye_fisheye PROPERTIES FIXTURES_REQUIRED "calib_fisheye_data;calib_fisheye_intrinsics"
+  PASS_REGULAR_EXPRESSION "eye-to-hand, [0-9]+ views.*wrote .*fisheye_handeye.yaml")
+
 # bad input: one line naming the file (and line, key), exit 1, no output file left behind
 function(calib_cli_refuses name regex)
   string(REPLACE ";" " " args "${ARGN}")

@@ -47,6 +47,9 @@ TEST(SceneDescription, RandomRoundTrip) {
       if (c % 2) {
         cam.model.distortion_model = calib::DistortionModel::kPlumbBob;
         for (auto& d : cam.model.distortion) d = 0.1 * u(rng);
+      } else if (c == 2) {
+        cam.model.distortion_model = calib::DistortionModel::kFisheye;
+        for (int k = 0; k < 4; ++k) cam.model.distortion[static_cast<std::size_t>(k)] = 0.05 * u(rng);
       }
       cam.depth_scale_m = c % 2 ? 0.001 : 1.0 / 5000;
       cam.model.T_base_camera.linear() =
@@ -117,7 +120,8 @@ const Case kCases[] = {
     {"scene_missing_intrinsics_file.yaml", 8, "cameras[0].intrinsics", "does_not_exist.yaml:0:0: cannot open file"},
     {"scene_bad_intrinsics_file.yaml", 8, "cameras[0].intrinsics", "bad_ros_camera.yaml:6:9: camera_matrix.data"},
     {"scene_frames_empty.yaml", 11, "frames", "needs at least one frame"},
-    {"scene_distortion_unknown.yaml", 9, "cameras[0].distortion.model", "unknown distortion model 'fisheye'"},
+    {"scene_distortion_unknown.yaml", 9, "cameras[0].distortion.model", "unknown distortion model 'kannala_brandt'"},
+    {"scene_distortion_fisheye_five.yaml", 9, "cameras[0].distortion.coeffs", "expected 4 numbers, got 5"},
     {"scene_K_negative_focal.yaml", 8, "cameras[0].K", "focal lengths"},
     {"scene_missing_K.yaml", 5, "cameras[0].K", "missing required key"},
 };

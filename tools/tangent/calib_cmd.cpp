@@ -13,8 +13,8 @@
 #include <set>
 
 #include "cli_common.hpp"
-#include "tangent/constraints/detail/yaml_writer.hpp"
 #include "tangent/calib.hpp"
+#include "tangent/perception/scene_description.hpp"
 
 namespace tangent::tools {
 namespace {
@@ -30,16 +30,11 @@ T orFail(std::variant<T, FileError> v) {
   return std::get<T>(std::move(v));
 }
 
-// numbers and matrices in the same shortest round-trip form as every other writer of ours
-std::string num(double v) { return tangent::detail::yamlNumber(v); }
-
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
-
-std::string matrixText(const Eigen::Matrix4d& T) { return tangent::detail::yamlMatrix(T); }
 
 void writeText(const std::string& path, const std::string& text, const std::string& option) {
   if (const std::string why = writeTextAtomic(path, text); !why.empty()) fail(path + ":0:0: " + option + ": " + why);
@@ -126,18 +121,18 @@ void printSkipped(const std::vector<BoardDetection>& detections) {
     if (!d.ok) std::cout << "  " << fs::path(d.image).filename().string() << ": " << d.reason << "\n";
 }
 
-std::string cameraYamlFields(const CameraModel& c, const std::string& indent) {
-  std::string out;
-  out += indent + "width: " + std::to_string(c.width) + "\n";
-  out += indent + "height: " + std::to_string(c.height) + "\n";
-  out += indent + "K: [" + num(c.K(0, 0)) + ", " + num(c.K(0, 1)) + ", " + num(c.K(0, 2)) + ", 0, " + num(c.K(1, 1)) +
-         ", " + num(c.K(1, 2)) + ", 0, 0, 1]\n";
-  if (c.distortion_model == DistortionModel::kPlumbBob) {
-    out += indent + "distortion: {model: plumb_bob, coeffs: [";
-    for (std::size_t k = 0; k < 5; ++k) out += (k ? ", " : "") + num(c.distortion[k]);
-    out += "]}\n";
+// a scene.yaml holding just these cameras (no objects), written by the scene writer itself so it
+// is exactly what `tangent scene` reads
+std::string sceneWithCameras(const std::vector<CameraModel>& cameras, double depth_scale_m, const std::string& frame) {
+  perception::SceneDescription scene;
+  for (const auto& m : cameras) {
+    perception::SceneCamera c;
+    c.model = m;
+    c.depth_scale_m = depth_scale_m;
+    scene.cameras.push_back(c);
   }
-  return out;
+  scene.frames = {frame};
+  return perception::writeSceneDescription(scene);
 }
 
 HandEyeSetup parseSetup(const std::string& s) {
@@ -195,7 +190,7 @@ void runBoard(const BoardOptions& o) {
 // ---- tangent calib synth
 
 struct SynthOptions {
-  std::string board, output, setup = "eye-to-hand";
+  std::string board, output, setup = "eye-to-hand", model = "pinhole";
   int views = 18, frames = 10, cameras = 3;
   double noise = 2.0, blur_px = 0.6;
   unsigned seed = 1;
@@ -212,14 +207,24 @@ void runSynth(const SynthOptions& o) {
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   const BoardTexture tex(board);
 
-  // the camera under test: a 640x480 lens with visible barrel distortion
+  // the camera under test: a 640x480 lens with visible barrel distortion, or a 848x800 fisheye
+  // of about 160 degrees (the parameters of a typical tracking camera)
+  const bool fisheye = o.model == "fisheye";
   CameraModel cam;
   cam.name = "cam0";
-  cam.width = 640;
-  cam.height = 480;
-  cam.K << 602.0, 0, 322.5, 0, 598.5, 238.25, 0, 0, 1;
-  cam.distortion_model = DistortionModel::kPlumbBob;
-  cam.distortion = {-0.12, 0.08, 0.0008, -0.0005, 0.0};
+  if (fisheye) {
+    cam.width = 848;
+    cam.height = 800;
+    cam.K << 286.2, 0, 421.6, 0, 286.4, 399.3, 0, 0, 1;
+    cam.distortion_model = DistortionModel::kFisheye;
+    cam.distortion = {-0.0081, 0.0452, -0.0418, 0.0079, 0.0};
+  } else {
+    cam.width = 640;
+    cam.height = 480;
+    cam.K << 602.0, 0, 322.5, 0, 598.5, 238.25, 0, 0, 1;
+    cam.distortion_model = DistortionModel::kPlumbBob;
+    cam.distortion = {-0.12, 0.08, 0.0008, -0.0005, 0.0};
+  }
   auto options = [&](unsigned salt) {
     SyntheticOptions s;
     s.noise_sigma = o.noise;
@@ -239,8 +244,12 @@ void runSynth(const SynthOptions& o) {
   int done = 0;
 
   // intrinsics: board views plus one without a board, to show how a useless image is reported
-  const auto views = sampleBoardViews(board, cam, o.views, 0.35, 0.75, 45 * M_PI / 180, 5, rng);
-  if (static_cast<int>(views.size()) < o.views) fail(o.board + ":0:0: board too large to fit the 640x480 synthetic camera");
+  // the fisheye's short focal length makes the board small, and its edge squeezes it: closer and
+  // less tilted
+  const auto views = sampleBoardViews(board, cam, o.views, fisheye ? 0.18 : 0.35, fisheye ? 0.32 : 0.75, 45 * M_PI / 180, 5, rng);
+  if (static_cast<int>(views.size()) < o.views)
+    fail(o.board + ":0:0: board too large to fit the " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+         " synthetic camera");
   for (int i = 0; i < o.views; ++i) {
     progress.step(done++, "rendering intrinsics/" + name(i));
     writeImage((root / "intrinsics" / name(i)).string(), renderBoardView(tex, cam, views[static_cast<std::size_t>(i)], options(static_cast<unsigned>(i))), "-o");
@@ -276,14 +285,18 @@ void runSynth(const SynthOptions& o) {
     for (auto& T : mc.T_base_camera) T = G * T;
     for (auto& T : mc.T_base_board) T = G * T;
   }
-  std::string scene_truth = "# ground truth of the synthetic multi-camera scene\nformat: tangent/scene\nversion: 1\nframe: base\ncameras:\n";
+  std::vector<CameraModel> truth_cameras;
   for (int c = 0; c < o.cameras; ++c) {
     CameraModel m = cam;
     m.name = "cam" + std::to_string(c);
-    if (c > 0) {  // other lenses for the other cameras
+    if (c > 0) {  // other (ordinary) lenses for the other cameras
+      m.width = 640;
+      m.height = 480;
+      m.distortion_model = DistortionModel::kPlumbBob;
       m.K(0, 0) = 600 + 25 * c;
       m.K(1, 1) = 600 + 25 * c + 0.5;
       m.K(0, 2) = 318 + 3 * c;
+      m.K(1, 2) = 238.25;
       m.distortion = {-0.05 * c, 0.02 * c, 0, 0, 0};
     }
     m.T_base_camera = mc.T_base_camera[static_cast<std::size_t>(c)];
@@ -295,11 +308,10 @@ void runSynth(const SynthOptions& o) {
       writeImage((root / "extrinsics" / m.name / name(f)).string(),
                  renderBoardView(tex, m, T_camera_board, options(2000 + static_cast<unsigned>(100 * c + f))), "-o");
     }
-    scene_truth += "  - name: " + m.name + "\n" + cameraYamlFields(m, "    ") + "    depth_scale: 0.001\n    T_base_camera: " +
-                   matrixText(m.T_base_camera.matrix()) + "\n";
+    truth_cameras.push_back(m);
   }
-  scene_truth += "frames: [\"000000\"]\n";
-  writeText((root / "extrinsics_truth.yaml").string(), scene_truth, "-o");
+  writeText((root / "extrinsics_truth.yaml").string(),
+            "# ground truth of the synthetic multi-camera scene\n" + sceneWithCameras(truth_cameras, 0.001, "000000"), "-o");
   std::cout << "wrote " << o.views + 1 << " intrinsics images, " << poses.size() << " hand-eye images with poses ("
             << o.setup << "), " << o.cameras << " x " << o.frames << " extrinsics images and the ground truth to "
             << o.output << "\n";
@@ -324,6 +336,7 @@ void runIntrinsics(const IntrinsicsCli& o) {
   detect.max_edge_width_px = o.max_blur_px;
   const auto detections = detectAll(board, paths, detect);
   IntrinsicsOptions options;
+  options.model = o.model == "fisheye" ? DistortionModel::kFisheye : DistortionModel::kPlumbBob;
   options.min_views = o.min_views;
   options.fix_k3 = o.fix_k3;
   printSkipped(detections);
@@ -338,8 +351,9 @@ void runIntrinsics(const IntrinsicsCli& o) {
   std::cout << "views used: " << cal.views.size() << " of " << detections.size() << "\n";
   std::cout << "fx " << fmt("%.3f", cam.fx()) << "  fy " << fmt("%.3f", cam.fy()) << "  cx " << fmt("%.3f", cam.cx())
             << "  cy " << fmt("%.3f", cam.cy()) << "\n";
-  std::cout << "distortion (k1 k2 p1 p2 k3):";
-  for (double d : cam.distortion) std::cout << " " << fmt("%.6f", d);
+  std::cout << (cam.distortion_model == DistortionModel::kFisheye ? "fisheye distortion (k1 k2 k3 k4):"
+                                                                    : "distortion (k1 k2 p1 p2 k3):");
+  for (int k = 0; k < cam.coefficientCount(); ++k) std::cout << " " << fmt("%.6f", cam.distortion[static_cast<std::size_t>(k)]);
   std::cout << "\nRMS reprojection error: " << fmt("%.4f", cal.rms_px) << " px\n";
   writeText(o.output, writeIntrinsics(cam, IntrinsicsFormat::kTangent), "-o");
   std::cout << "wrote " << o.output << "\n";
@@ -541,10 +555,7 @@ void runExtrinsics(const ExtrinsicsCli& o) {
   std::cout << e.frames_used << " frames seen by two or more cameras; reference " << o.cameras[static_cast<std::size_t>(reference)]
             << " placed in the base frame by " << o.handeye << "\n";
   std::cout << "  camera        frames  rms [px]  position in base [m]\n";
-  std::string scene = "format: tangent/scene\nversion: 1\nframe: base\n# cameras from tangent calib extrinsics (" +
-                      std::to_string(e.frames_used) + " shared frames, reference " +
-                      o.cameras[static_cast<std::size_t>(reference)] + " via " + fs::path(o.handeye).filename().string() +
-                      ")\ncameras:\n";
+  std::vector<CameraModel> calibrated;
   for (std::size_t c = 0; c < o.cameras.size(); ++c) {
     const Eigen::Isometry3d T_base_camera = T_base_reference * e.T_reference_camera[c];
     char line[200];
@@ -552,11 +563,16 @@ void runExtrinsics(const ExtrinsicsCli& o) {
                   e.rms_px[c], T_base_camera.translation().x(), T_base_camera.translation().y(),
                   T_base_camera.translation().z());
     std::cout << line;
-    scene += "  - name: " + o.cameras[c] + "\n" + cameraYamlFields(views[c].camera, "    ") + "    depth_scale: " +
-             num(o.depth_scale) + "\n    T_base_camera: " + matrixText(T_base_camera.matrix()) + "\n";
+    CameraModel m = views[c].camera;
+    m.name = o.cameras[c];
+    m.T_base_camera = T_base_camera;
+    calibrated.push_back(m);
   }
-  scene += "frames: [\"" + o.frames + "\"]   # the depth/mask frames to fuse; edit to match the scene folder\n";
-  writeText(o.output, scene, "-o");
+  const std::string origin = "# cameras from tangent calib extrinsics (" + std::to_string(e.frames_used) +
+                             " shared frames, reference " + o.cameras[static_cast<std::size_t>(reference)] + " via " +
+                             fs::path(o.handeye).filename().string() +
+                             "); edit the list of frames to fuse to match the scene folder\n";
+  writeText(o.output, origin + sceneWithCameras(calibrated, o.depth_scale, o.frames), "-o");
   std::cout << "wrote " << o.output << "\n";
 }
 
@@ -589,6 +605,9 @@ void addCalibCommand(CLI::App& app) {
                "poses, multi-camera views, and the ground truth");
   synth->add_option("--board", so->board, "board spec (tangent/board YAML, from `tangent calib board`)")->required();
   synth->add_option("-o,--output", so->output, "folder to fill")->required();
+  synth->add_option("--model", so->model, "the calibrated camera: pinhole 640x480 or fisheye 848x800")
+      ->check(CLI::IsMember({"pinhole", "fisheye"}))
+      ->capture_default_str();
   synth->add_option("--setup", so->setup, "hand-eye setup")->check(CLI::IsMember({"eye-in-hand", "eye-to-hand"}))->capture_default_str();
   synth->add_option("--views", so->views, "intrinsics and hand-eye views")->check(CLI::Range(3, 200))->capture_default_str();
   synth->add_option("--cameras", so->cameras, "fixed cameras for extrinsics")->check(CLI::Range(2, 8))->capture_default_str();
@@ -600,10 +619,15 @@ void addCalibCommand(CLI::App& app) {
 
   auto io = std::make_shared<IntrinsicsCli>();
   auto* intr = calib->add_subcommand(
-      "intrinsics", "Camera intrinsics (K, plumb-bob distortion) from board images (OpenCV calibrateCamera)");
+      "intrinsics", "Camera intrinsics (K and plumb-bob or fisheye distortion) from board images (OpenCV calibrateCamera, "
+                     "cv::fisheye::calibrate)");
   intr->add_option("--images", io->images, "folder of board images (.png .jpg .bmp .tif)")->required();
   intr->add_option("--board", io->board, "board spec (tangent/board YAML)")->required();
-  intr->add_option("--model", io->model, "camera model")->check(CLI::IsMember({"pinhole"}))->capture_default_str();
+  intr->add_option("--model", io->model,
+                   "pinhole (plumb-bob distortion, calibrateCamera) or fisheye (Kannala-Brandt k1..k4, "
+                   "cv::fisheye::calibrate)")
+      ->check(CLI::IsMember({"pinhole", "fisheye"}))
+      ->capture_default_str();
   intr->add_option("-o,--output", io->output, "camera file to write (tangent/camera YAML)")->required();
   intr->add_option("--opencv", io->opencv, "also write OpenCV FileStorage YAML");
   intr->add_option("--ros", io->ros, "also write ROS camera_info YAML");
@@ -612,7 +636,7 @@ void addCalibCommand(CLI::App& app) {
   intr->add_option("--min-views", io->min_views, "fewest usable views accepted")->check(CLI::Range(3, 1000))->capture_default_str();
   intr->add_option("--max-blur", io->max_blur_px, "refuse images whose board edges are wider than this (px)")
       ->check(finiteRange(0.5, 100.0))->capture_default_str();
-  intr->add_flag("--fix-k3", io->fix_k3, "do not estimate k3 (narrow lenses, few views)");
+  intr->add_flag("--fix-k3", io->fix_k3, "do not estimate k3 (pinhole) or k3 and k4 (fisheye): narrow lenses, few views");
   intr->callback([io] { runIntrinsics(*io); });
 
   auto ho = std::make_shared<HandEyeCli>();

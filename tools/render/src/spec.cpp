@@ -9,6 +9,7 @@
 #include "random.hpp"
 #include "spec_io.hpp"
 #include "tangent/constraints/mesh.hpp"
+#include "tangent/perception/detail/distortion_yaml.hpp"
 #include "tangent/render/render.hpp"
 
 namespace tangent::render {
@@ -246,27 +247,6 @@ Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
   return T;
 }
 
-bool readDistortion(YamlReader& r, const YamlNode& n, calib::CameraModel* cam) {
-  if (!r.expectMap(n)) return false;
-  detail::checkKeys(r, n, {"model", "coeffs"});
-  const YamlNode model = r.required(n, "model");
-  auto m = r.string(model);
-  if (!m) return false;
-  if (*m == "none") {
-    cam->distortion_model = calib::DistortionModel::kNone;
-    return true;
-  }
-  if (*m != "plumb_bob") {
-    r.error(model, "unknown distortion model '" + *m + "' (expected plumb_bob or none)");
-    return false;
-  }
-  auto c = r.numbers(r.required(n, "coeffs"), 5);
-  if (!c) return false;
-  cam->distortion = {(*c)[0], (*c)[1], (*c)[2], (*c)[3], (*c)[4]};
-  cam->distortion_model = calib::DistortionModel::kPlumbBob;
-  return true;
-}
-
 std::optional<RenderCamera> readCamera(YamlReader& r, const YamlNode& n) {
   if (!r.expectMap(n)) return std::nullopt;
   const std::size_t before = r.errorCount();
@@ -299,7 +279,10 @@ std::optional<RenderCamera> readCamera(YamlReader& r, const YamlNode& n) {
       r.error(K, "must be [fx, s, cx, 0, fy, cy, 0, 0, 1] (row-major)");
     }
   }
-  if (auto d = r.optional(n, "distortion"); d.present()) readDistortion(r, d, &cam.model);
+  if (auto d = r.optional(n, "distortion"); d.present()) {
+    detail::checkKeys(r, d, {"model", "coeffs"});
+    perception::readCameraDistortion(r, d, &cam.model);
+  }
   const YamlNode scale = r.required(n, "depth_scale");
   if (auto v = r.positive(scale)) cam.depth_scale_m = *v;
   const YamlNode T = r.optional(n, "T_base_camera");

@@ -1,6 +1,7 @@
 #pragma once
 // Camera intrinsics from board views: OpenCV's calibrateCamera (Zhang's method + Levenberg-
-// Marquardt over K, plumb-bob distortion and one board pose per view).
+// Marquardt over K, plumb-bob distortion and one board pose per view), or cv::fisheye::calibrate
+// for wide-angle lenses (the Kannala-Brandt model, k1..k4).
 
 #include <Eigen/Geometry>
 
@@ -16,9 +17,11 @@
 namespace tangent::calib {
 
 struct IntrinsicsOptions {
+  // kPlumbBob: calibrateCamera; kFisheye: cv::fisheye::calibrate (kNone is refused)
+  DistortionModel model = DistortionModel::kPlumbBob;
   int min_views = 5;       // fewer usable views is an error (needed vs found in the message)
-  bool fix_k3 = false;     // estimate k1, k2, p1, p2 only (narrow lenses, few views)
-  bool fix_tangential = false;
+  bool fix_k3 = false;     // plumb bob: estimate k1, k2, p1, p2 only; fisheye: k1, k2 only
+  bool fix_tangential = false;  // plumb bob only
 };
 
 struct ViewResidual {
@@ -45,7 +48,8 @@ std::variant<IntrinsicsResult, FileError> calibrateIntrinsics(const BoardSpec& b
 // gaps in coverage (usually the image corners, where distortion is strongest) are obvious.
 Image8 coveragePicture(int width, int height, const std::vector<BoardDetection>& views);
 
-// Board pose in the camera from one detection with known intrinsics (iterative PnP), and the RMS
+// Board pose in the camera from one detection with known intrinsics (IPPE, then Levenberg-
+// Marquardt on the pixel reprojection error through the camera's own model), and the RMS
 // reprojection error of that pose. False when PnP fails.
 bool boardPose(const BoardSpec& board, const CameraModel& camera, const BoardDetection& view,
                Eigen::Isometry3d* T_camera_board, double* rms_px);
