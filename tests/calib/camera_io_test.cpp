@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "calib_fixture.hpp"
+
 namespace tangent::calib {
 namespace {
 
@@ -47,20 +49,11 @@ TEST(CameraIo, EveryFormatRoundTrips) {
   }
 }
 
-CameraModel fisheyeSample() {
-  CameraModel c = sample();
-  c.name = "tracking";
-  c.width = 848;
-  c.height = 800;
-  c.K << 286.1875, 0, 421.5, 0, 286.40625, 399.25, 0, 0, 1;
-  c.distortion_model = DistortionModel::kFisheye;
-  c.distortion = {-0.0081, 0.0452, -0.0418, 0.0079, 0.0};
-  return c;
-}
+using testing::fisheyeCamera;
 
 TEST(CameraIo, FisheyeRoundTripsInEveryFormat) {
   for (auto format : {IntrinsicsFormat::kTangent, IntrinsicsFormat::kOpenCv, IntrinsicsFormat::kRosCameraInfo}) {
-    const CameraModel c = fisheyeSample();
+    const CameraModel c = fisheyeCamera();
     const std::string text = writeIntrinsics(c, format);
     const CameraModel back = ok(parseIntrinsics(text, "cam.yaml"));
     EXPECT_EQ(back.K, c.K) << text;
@@ -68,11 +61,11 @@ TEST(CameraIo, FisheyeRoundTripsInEveryFormat) {
     EXPECT_EQ(back.distortion, c.distortion) << text;
   }
   // each format names the model the way its own tools do
-  EXPECT_THAT(writeIntrinsics(fisheyeSample(), IntrinsicsFormat::kTangent),
+  EXPECT_THAT(writeIntrinsics(fisheyeCamera(), IntrinsicsFormat::kTangent),
               HasSubstr("distortion: {model: fisheye, coeffs: [-0.0081, 0.0452, -0.0418, 0.0079]}"));
-  EXPECT_THAT(writeIntrinsics(fisheyeSample(), IntrinsicsFormat::kOpenCv), HasSubstr("rows: 4\n   cols: 1"));
-  EXPECT_THAT(writeIntrinsics(fisheyeSample(), IntrinsicsFormat::kOpenCv), HasSubstr("fisheye_model: 1"));
-  EXPECT_THAT(writeIntrinsics(fisheyeSample(), IntrinsicsFormat::kRosCameraInfo), HasSubstr("distortion_model: equidistant"));
+  EXPECT_THAT(writeIntrinsics(fisheyeCamera(), IntrinsicsFormat::kOpenCv), HasSubstr("rows: 4\n   cols: 1"));
+  EXPECT_THAT(writeIntrinsics(fisheyeCamera(), IntrinsicsFormat::kOpenCv), HasSubstr("fisheye_model: 1"));
+  EXPECT_THAT(writeIntrinsics(fisheyeCamera(), IntrinsicsFormat::kRosCameraInfo), HasSubstr("distortion_model: equidistant"));
 }
 
 TEST(CameraIo, OpenCvFourCoefficientsArePlumbBobUnlessMarkedFisheye) {

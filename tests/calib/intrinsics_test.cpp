@@ -154,7 +154,16 @@ double worstProjectionDifferencePx(const CameraModel& a, const CameraModel& b, d
   return worst;
 }
 
-void expectFisheyeRecovered(const IntrinsicsResult& cal, const Rendered& r, const char* what) {
+// Renders `count` fisheye views of `board`, calibrates with the fisheye model and checks K, the
+// projection over the field and the reported RMS. Where a fisheye squeezes the board near the
+// edge of its field a few views go undetected, as in a real session; the fit stands on the rest.
+void expectFisheyeRecovered(const BoardSpec& board, int count, unsigned seed, const char* what) {
+  const Rendered r = renderAndDetect(board, count, seed, fisheyeCamera(), 0.18, 0.32, 3);
+  IntrinsicsOptions options;
+  options.model = DistortionModel::kFisheye;
+  auto result = calibrateIntrinsics(board, r.detections, options, "views");
+  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
+  const IntrinsicsResult& cal = std::get<IntrinsicsResult>(result);
   const CameraModel truth = fisheyeCamera();
   std::printf("%s: fx %.3f (%.4f%%) fy %.3f (%.4f%%) cx %.3f (%.4f%%) cy %.3f (%.4f%%) k %.4f %.4f %.4f %.4f, rms %.4f px, "
               "true corner error %.4f px, worst projection difference to 50 deg %.3f px\n",
@@ -172,25 +181,11 @@ void expectFisheyeRecovered(const IntrinsicsResult& cal, const Rendered& r, cons
 }
 
 TEST(Intrinsics, FisheyeCharucoRecoversKWithinHalfPercentFromNoisyImages) {
-  const BoardSpec board = charuco();
-  // where a fisheye squeezes the board near the edge of its field, a few views go undetected,
-  // as in a real session; the calibration must stand on the rest
-  const Rendered r = renderAndDetect(board, 18, 21, fisheyeCamera(), 0.18, 0.32, 3);
-  IntrinsicsOptions options;
-  options.model = DistortionModel::kFisheye;
-  auto result = calibrateIntrinsics(board, r.detections, options, "views");
-  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
-  expectFisheyeRecovered(std::get<IntrinsicsResult>(result), r, "fisheye charuco");
+  expectFisheyeRecovered(charuco(), 18, 21, "fisheye charuco");
 }
 
 TEST(Intrinsics, FisheyeChessboardRecoversKWithinHalfPercentFromNoisyImages) {
-  const BoardSpec board = chessboard();
-  const Rendered r = renderAndDetect(board, 12, 22, fisheyeCamera(), 0.18, 0.32, 3);
-  IntrinsicsOptions options;
-  options.model = DistortionModel::kFisheye;
-  auto result = calibrateIntrinsics(board, r.detections, options, "views");
-  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
-  expectFisheyeRecovered(std::get<IntrinsicsResult>(result), r, "fisheye chessboard");
+  expectFisheyeRecovered(chessboard(), 12, 22, "fisheye chessboard");
 }
 
 TEST(Intrinsics, FisheyeOptionsThatDoNotApplyAreRefused) {
