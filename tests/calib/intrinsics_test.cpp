@@ -64,6 +64,24 @@ Rendered renderAndDetect(const BoardSpec& board, int count, unsigned seed, const
   return out;
 }
 
+// every corner of the board at its true projection, plus Gaussian noise of sigma px per axis
+BoardDetection projectedDetection(const BoardSpec& board, const CameraModel& cam, const Eigen::Isometry3d& T_camera_board,
+                                  double sigma_px = 0, std::mt19937* rng = nullptr) {
+  BoardDetection d;
+  d.ok = true;
+  d.width = cam.width;
+  d.height = cam.height;
+  std::normal_distribution<double> noise(0.0, sigma_px > 0 ? sigma_px : 1.0);
+  const auto truth = projectCorners(board, cam, T_camera_board);
+  for (int id = 0; id < board.cornerCount(); ++id) {
+    d.ids.push_back(id);
+    Eigen::Vector2d px = *truth[static_cast<std::size_t>(id)];
+    if (sigma_px > 0) px += Eigen::Vector2d(noise(*rng), noise(*rng));
+    d.corners_px.push_back(px);
+  }
+  return d;
+}
+
 void expectWithinHalfPercent(const CameraModel& got, const CameraModel& truth = trueCamera()) {
   EXPECT_LT(std::abs(got.fx() / truth.fx() - 1), 0.005) << got.fx();
   EXPECT_LT(std::abs(got.fy() / truth.fy() - 1), 0.005) << got.fy();
@@ -111,19 +129,10 @@ TEST(Intrinsics, ReportedRmsMatchesInjectedCornerNoise) {
   std::mt19937 rng(41);
   const auto poses = sampleBoardViews(board, cam, 20, 0.35, 0.75, 45 * M_PI / 180, 5, rng);
   for (double sigma : {0.1, 0.5}) {
-    std::normal_distribution<double> noise(0.0, sigma);
     std::vector<BoardDetection> views;
     int points = 0;
     for (const auto& T : poses) {
-      BoardDetection d;
-      d.ok = true;
-      d.width = cam.width;
-      d.height = cam.height;
-      const auto truth = projectCorners(board, cam, T);
-      for (int id = 0; id < board.cornerCount(); ++id) {
-        d.ids.push_back(id);
-        d.corners_px.push_back(*truth[static_cast<std::size_t>(id)] + Eigen::Vector2d(noise(rng), noise(rng)));
-      }
+      const BoardDetection d = projectedDetection(board, cam, T, sigma, &rng);
       points += board.cornerCount();
       views.push_back(d);
     }
@@ -193,18 +202,7 @@ TEST(Intrinsics, FisheyeOptionsThatDoNotApplyAreRefused) {
   const BoardSpec board = charuco();
   const CameraModel cam = fisheyeCamera();
   std::mt19937 rng(3);
-  for (const auto& T : sampleBoardViews(board, cam, 6, 0.2, 0.4, 0.6, 5, rng)) {
-    BoardDetection d;
-    d.ok = true;
-    d.width = cam.width;
-    d.height = cam.height;
-    const auto truth = projectCorners(board, cam, T);
-    for (int id = 0; id < board.cornerCount(); ++id) {
-      d.ids.push_back(id);
-      d.corners_px.push_back(*truth[static_cast<std::size_t>(id)]);
-    }
-    views.push_back(d);
-  }
+  for (const auto& T : sampleBoardViews(board, cam, 6, 0.2, 0.4, 0.6, 5, rng)) views.push_back(projectedDetection(board, cam, T));
   IntrinsicsOptions o;
   o.model = DistortionModel::kFisheye;
   o.fix_tangential = true;
@@ -326,13 +324,7 @@ TEST(Intrinsics, BoardPoseThroughTheFisheyeModel) {
   const CameraModel cam = fisheyeCamera();
   std::mt19937 rng(8);
   for (const auto& T : sampleBoardViews(board, cam, 12, 0.2, 0.6, 0.8, 5, rng)) {
-    BoardDetection exact;
-    exact.ok = true;
-    const auto truth = projectCorners(board, cam, T);
-    for (int id = 0; id < board.cornerCount(); ++id) {
-      exact.ids.push_back(id);
-      exact.corners_px.push_back(*truth[static_cast<std::size_t>(id)]);
-    }
+    const BoardDetection exact = projectedDetection(board, cam, T);
     Eigen::Isometry3d got;
     double rms = 0;
     ASSERT_TRUE(boardPose(board, cam, exact, &got, &rms));
