@@ -16,14 +16,27 @@
 namespace tangent::perception {
 namespace {
 
+using Cell = std::array<std::int64_t, 3>;
+
+// std::array's == is a memcmp call; these keys are compared for every point
+bool sameCell(const Cell& a, const Cell& b) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
+
+std::size_t hashCell(const Cell& c) {
+  std::uint64_t h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^
+                    static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^
+                    static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
 // Exact k nearest neighbours on a uniform grid of cells of `cell_m`: the query's cell, then
 // shells of cells around it, until the k-th distance found is within the shell radius (every
 // unvisited point is at least radius away). The centroids of a voxel grid are about one per voxel,
 // so with cells of 2.5 voxels nearly every query ends after the first shell (27 cells); PCL's
 // k-d tree (one build per object plus a tree descent per query) cost most of the cleaning stage.
+// The points are copied in cell order, so a cell's points are contiguous.
 class GridKnn {
  public:
-  GridKnn(const Eigen::Matrix3Xd& points, double cell_m) : points_(points), cell_m_(cell_m) {
+  GridKnn(const Eigen::Matrix3Xd& points, double cell_m) : cell_m_(cell_m) {
     const Eigen::Index n = points.cols();
     cells_.resize(static_cast<std::size_t>(n));
     for (Eigen::Index i = 0; i < n; ++i) cells_[static_cast<std::size_t>(i)] = cellOf(points.col(i));
@@ -33,14 +46,20 @@ class GridKnn {
     std::sort(order_.begin(), order_.end(), [&](Eigen::Index a, Eigen::Index b) {
       return cells_[static_cast<std::size_t>(a)] < cells_[static_cast<std::size_t>(b)];
     });
+    sorted_.resize(3, n);
+    for (Eigen::Index j = 0; j < n; ++j) sorted_.col(j) = points.col(order_[static_cast<std::size_t>(j)]);
+    // the table is sized by the occupied cells (several points each), at most half full
+    std::size_t occupied = 0;
+    for (std::size_t k = 0; k < order_.size(); ++k)
+      occupied += k == 0 || !sameCell(cellAt(k), cellAt(k - 1)) ? 1u : 0u;
     capacity_ = 16;
-    while (capacity_ < 2 * static_cast<std::size_t>(n)) capacity_ *= 2;
+    while (capacity_ < 2 * occupied) capacity_ *= 2;
     table_.assign(capacity_, Range{});
     for (std::size_t k = 0; k < order_.size();) {
-      const Cell& c = cells_[static_cast<std::size_t>(order_[k])];
+      const Cell& c = cellAt(k);
       std::size_t end = k;
-      while (end < order_.size() && cells_[static_cast<std::size_t>(order_[end])] == c) ++end;
-      std::size_t slot = hash(c);
+      while (end < order_.size() && sameCell(cellAt(end), c)) ++end;
+      std::size_t slot = hashCell(c) & (capacity_ - 1);
       while (table_[slot].count > 0) slot = (slot + 1) & (capacity_ - 1);
       table_[slot] = Range{c, k, end - k};
       k = end;
@@ -59,7 +78,7 @@ class GridKnn {
   // way (which was a dependent chain of swaps per accepted candidate).
   void search(Eigen::Index query, std::size_t k, std::vector<double>* candidates) const {
     candidates->clear();
-    const Eigen::Vector3d q = points_.col(query);
+    const Eigen::Vector3d q = sorted_.col(position(query));
     const Cell& centre = cells_[static_cast<std::size_t>(query)];
     std::int64_t reach = 0;  // how far the cloud extends from the centre cell, in cells
     for (std::size_t a = 0; a < 3; ++a) reach = std::max({reach, centre[a] - lo_[a], hi_[a] - centre[a]});
@@ -72,7 +91,7 @@ class GridKnn {
             const Range* range = find(Cell{centre[0] + dx, centre[1] + dy, centre[2] + dz});
             if (!range) continue;
             for (std::size_t j = range->begin; j < range->begin + range->count; ++j)
-              candidates->push_back((points_.col(order_[j]) - q).squaredNorm());
+              candidates->push_back((sorted_.col(static_cast<Eigen::Index>(j)) - q).squaredNorm());
           }
       if (candidates->size() < k) continue;
       std::nth_element(candidates->begin(), candidates->begin() + static_cast<std::ptrdiff_t>(k - 1),
@@ -83,8 +102,55 @@ class GridKnn {
     }
   }
 
+  // For every point, the sum of the square roots of the k smallest squared distances that
+  // search() finds, into (*sums)[point]. Queries go cell by cell, so the 27 cells around a cell
+  // are looked up once for all its points; and only the candidates within one cell width are
+  // kept: every point that close is in those cells, so when there are k of them they hold the k
+  // nearest (search()'s first-shell answer, from a third of its candidates). Otherwise search().
+  void sumsOfNearest(std::size_t k, std::vector<double>* sums) const {
+    sums->assign(order_.size(), 0.0);
+    std::vector<const Range*> block;
+    std::vector<double> near, fallback;
+    const double within = cell_m_ * cell_m_;
+    for (std::size_t begin = 0; begin < order_.size();) {
+      const Cell& c = cellAt(begin);
+      std::size_t end = begin;
+      while (end < order_.size() && sameCell(cellAt(end), c)) ++end;
+      block.clear();
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dz = -1; dz <= 1; ++dz)
+            if (const Range* range = find(Cell{c[0] + dx, c[1] + dy, c[2] + dz})) block.push_back(range);
+      std::size_t candidates = 0;
+      for (const Range* range : block) candidates += range->count;
+      if (near.size() < candidates) near.resize(candidates);
+      for (std::size_t j = begin; j < end; ++j) {
+        const Eigen::Vector3d q = sorted_.col(static_cast<Eigen::Index>(j));
+        // every candidate is written, the count advances only for those within (no branch)
+        std::size_t kept = 0;
+        for (const Range* range : block)
+          for (std::size_t m = range->begin; m < range->begin + range->count; ++m) {
+            const double d = (sorted_.col(static_cast<Eigen::Index>(m)) - q).squaredNorm();
+            near[kept] = d;
+            kept += d <= within ? 1u : 0u;
+          }
+        const double* nearest = near.data();
+        if (kept >= k) {
+          std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k - 1),
+                           near.begin() + static_cast<std::ptrdiff_t>(kept));
+        } else {
+          search(order_[j], k, &fallback);
+          nearest = fallback.data();
+        }
+        double sum = 0.0;
+        for (std::size_t m = 0; m < k; ++m) sum += std::sqrt(nearest[m]);
+        (*sums)[static_cast<std::size_t>(order_[j])] = sum;
+      }
+      begin = end;
+    }
+  }
+
  private:
-  using Cell = std::array<std::int64_t, 3>;
   struct Range {
     Cell cell{0, 0, 0};
     std::size_t begin = 0, count = 0;  // count 0: an empty slot
@@ -94,25 +160,27 @@ class GridKnn {
     const Eigen::Vector3d c = (p / cell_m_).array().floor();
     return {static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()), static_cast<std::int64_t>(c.z())};
   }
-  std::size_t hash(const Cell& c) const {
-    std::uint64_t h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^
-                      static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^
-                      static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
-    h ^= h >> 29;
-    return static_cast<std::size_t>(h) & (capacity_ - 1);
+  // the cell of the k-th point in cell order
+  const Cell& cellAt(std::size_t k) const { return cells_[static_cast<std::size_t>(order_[k])]; }
+  // where point i sits in cell order
+  Eigen::Index position(Eigen::Index i) const {
+    const Range* range = find(cells_[static_cast<std::size_t>(i)]);
+    std::size_t j = range->begin;
+    while (order_[j] != i) ++j;
+    return static_cast<Eigen::Index>(j);
   }
   const Range* find(const Cell& c) const {
-    for (std::size_t slot = hash(c);; slot = (slot + 1) & (capacity_ - 1)) {
+    for (std::size_t slot = hashCell(c) & (capacity_ - 1);; slot = (slot + 1) & (capacity_ - 1)) {
       const Range& r = table_[slot];
       if (r.count == 0) return nullptr;
-      if (r.cell == c) return &r;
+      if (sameCell(r.cell, c)) return &r;
     }
   }
 
-  const Eigen::Matrix3Xd& points_;
   double cell_m_;
   std::vector<Cell> cells_;
   std::vector<Eigen::Index> order_;
+  Eigen::Matrix3Xd sorted_;  // the points in cell order
   std::vector<Range> table_;
   std::size_t capacity_ = 0;
   Cell lo_{0, 0, 0}, hi_{0, 0, 0};
@@ -132,17 +200,15 @@ std::vector<char> statisticalInliers(const Eigen::Matrix3Xd& points, int k, doub
     cell_m = std::max({cell_m, extent.maxCoeff() / 1e6, 1e-9});
   }
   const GridKnn grid(points, cell_m);
+  // the k + 1 nearest include the point itself at distance 0: their sum is PCL's sum over the
+  // k neighbours (PCL adds in ascending order; this differs only in rounding)
+  std::vector<double> sums;
+  grid.sumsOfNearest(static_cast<std::size_t>(k) + 1, &sums);
   std::vector<float> scores(static_cast<std::size_t>(n));
-  std::vector<double> nearest;
   double sum = 0.0, sq_sum = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    grid.search(i, static_cast<std::size_t>(k) + 1, &nearest);
-    // the k + 1 nearest include the point itself at distance 0: their sum is PCL's sum over the
-    // k neighbours (PCL adds in ascending order; this differs only in rounding)
-    double dist_sum = 0.0;
-    for (std::size_t j = 0; j <= static_cast<std::size_t>(k); ++j) dist_sum += std::sqrt(nearest[j]);
-    const float score = static_cast<float>(dist_sum / k);
-    scores[static_cast<std::size_t>(i)] = score;
+  for (std::size_t i = 0; i < scores.size(); ++i) {
+    const float score = static_cast<float>(sums[i] / k);
+    scores[i] = score;
     sum += score;
     sq_sum += score * score;
   }
@@ -171,46 +237,61 @@ void cleanCloud(ObjectCloud* cloud, const PipelineOptions& options) {
   std::vector<Eigen::Index> voxel_of(static_cast<std::size_t>(n));
   Eigen::Matrix3Xd centroids;
   if (options.voxel_m > 0) {
-    using Key = std::array<std::int64_t, 3>;
-    std::vector<Key> keys(static_cast<std::size_t>(n));
+    std::vector<Cell> keys(static_cast<std::size_t>(n));
     for (Eigen::Index i = 0; i < n; ++i) {
       const Eigen::Vector3d c = (raw.col(i) / options.voxel_m).array().floor();
       keys[static_cast<std::size_t>(i)] = {static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()),
                                            static_cast<std::int64_t>(c.z())};
     }
-    // open addressing, at most half full; a slot holds its voxel's key and number (-1: empty)
-    std::size_t capacity = 16;
-    while (capacity < 2 * static_cast<std::size_t>(n)) capacity *= 2;
+    // Open addressing, at most half full; a slot holds its voxel's key and number (-1: empty).
+    // The table starts small and doubles as voxels appear: there are several points per voxel, so
+    // a table sized by the points was mostly empty memory, cleared and then missed in cache.
+    // Neighbouring points (pixels along a row) mostly share a voxel: the previous point's voxel is
+    // tried before the table.
     struct Slot {
-      Key key;
+      Cell key;
       std::int64_t voxel;
     };
-    std::vector<Slot> table(capacity, Slot{Key{0, 0, 0}, -1});
+    std::size_t capacity = 1024;
+    std::vector<Slot> table(capacity, Slot{Cell{0, 0, 0}, -1});
     std::vector<Eigen::Index> first_points;  // one per voxel, in order of first appearance
+    const auto insert = [&](const Cell& k, std::int64_t voxel) {
+      std::size_t slot = hashCell(k) & (capacity - 1);
+      while (table[slot].voxel >= 0) slot = (slot + 1) & (capacity - 1);
+      table[slot] = Slot{k, voxel};
+    };
     for (Eigen::Index i = 0; i < n; ++i) {
-      const Key& k = keys[static_cast<std::size_t>(i)];
-      std::uint64_t h = static_cast<std::uint64_t>(k[0]) * 0x9E3779B97F4A7C15ull ^
-                        static_cast<std::uint64_t>(k[1]) * 0xC2B2AE3D27D4EB4Full ^
-                        static_cast<std::uint64_t>(k[2]) * 0x165667B19E3779F9ull;
-      h ^= h >> 29;
-      std::size_t slot = static_cast<std::size_t>(h) & (capacity - 1);
-      while (table[slot].voxel >= 0 && table[slot].key != k) slot = (slot + 1) & (capacity - 1);
+      const Cell& k = keys[static_cast<std::size_t>(i)];
+      if (i > 0 && sameCell(k, keys[static_cast<std::size_t>(i - 1)])) {
+        voxel_of[static_cast<std::size_t>(i)] = voxel_of[static_cast<std::size_t>(i - 1)];
+        continue;
+      }
+      std::size_t slot = hashCell(k) & (capacity - 1);
+      while (table[slot].voxel >= 0 && !sameCell(table[slot].key, k)) slot = (slot + 1) & (capacity - 1);
       if (table[slot].voxel < 0) {
         table[slot] = Slot{k, static_cast<std::int64_t>(first_points.size())};
         first_points.push_back(i);
+        if (2 * first_points.size() > capacity) {
+          capacity *= 2;
+          table.assign(capacity, Slot{Cell{0, 0, 0}, -1});
+          for (std::size_t v = 0; v < first_points.size(); ++v)
+            insert(keys[static_cast<std::size_t>(first_points[v])], static_cast<std::int64_t>(v));
+        }
+        voxel_of[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(first_points.size() - 1);
+      } else {
+        voxel_of[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(table[slot].voxel);
       }
-      voxel_of[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(table[slot].voxel);
     }
-    // voxels in lexicographic key order (deterministic, independent of the point order)
+    // voxels in lexicographic key order (deterministic, independent of the point order); the
+    // keys are sorted beside their voxel numbers, not through an index into the points
     const std::size_t voxels = first_points.size();
-    std::vector<Eigen::Index> order(voxels);
-    for (std::size_t v = 0; v < voxels; ++v) order[v] = static_cast<Eigen::Index>(v);
-    std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
-      return keys[static_cast<std::size_t>(first_points[static_cast<std::size_t>(a)])] <
-             keys[static_cast<std::size_t>(first_points[static_cast<std::size_t>(b)])];
-    });
+    std::vector<Slot> order(voxels);
+    for (std::size_t v = 0; v < voxels; ++v)
+      order[v] = Slot{keys[static_cast<std::size_t>(first_points[v])], static_cast<std::int64_t>(v)};
+    std::sort(order.begin(), order.end(), [](const Slot& a, const Slot& b) { return a.key < b.key; });
     std::vector<Eigen::Index> rank(voxels);
-    for (std::size_t r = 0; r < voxels; ++r) rank[static_cast<std::size_t>(order[r])] = static_cast<Eigen::Index>(r);
+    for (std::size_t r = 0; r < voxels; ++r)
+      rank[static_cast<std::size_t>(order[r].voxel)] = static_cast<Eigen::Index>(r);
     // sums in the order of the raw points, as before
     Eigen::Matrix3Xd sums = Eigen::Matrix3Xd::Zero(3, static_cast<Eigen::Index>(voxels));
     std::vector<int> counts(voxels, 0);

@@ -6,10 +6,15 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <limits>
 #include <map>
 #include <sstream>
+#include <system_error>
+#include <thread>
 
 namespace tangent::perception {
 namespace {
@@ -22,19 +27,33 @@ double msSince(Clock::time_point t0) {
 // Pixels within `radius` of a change of id (including the background border) are unreliable:
 // depth there mixes foreground and background, and SAM2 masks are a pixel or two off. Mark the
 // id changes, then grow the marks by `radius` (one dilation for all ids at once).
+// A pixel whose id differs from its right or lower neighbour marks itself and those two
+// neighbours. Written as whole-image comparisons and ORs of shifted views, which OpenCV runs
+// vectorised, instead of a branch per pixel and neighbour.
 cv::Mat edgeBand(const InstanceMask& mask, int radius) {
-  cv::Mat edges(mask.height, mask.width, CV_8U, cv::Scalar(0));
-  for (int v = 0; v < mask.height; ++v) {
-    for (int u = 0; u < mask.width; ++u) {
-      const std::uint32_t id = mask.at(u, v);
-      const bool change = (u + 1 < mask.width && mask.at(u + 1, v) != id) ||
-                          (v + 1 < mask.height && mask.at(u, v + 1) != id);
-      if (change) {
-        edges.at<std::uint8_t>(v, u) = 1;
-        if (u + 1 < mask.width) edges.at<std::uint8_t>(v, u + 1) = 1;
-        if (v + 1 < mask.height) edges.at<std::uint8_t>(v + 1, u) = 1;
-      }
-    }
+  const int width = mask.width, height = mask.height;
+  cv::Mat edges(height, width, CV_8U, cv::Scalar(0));
+  if (width == 0 || height == 0) return edges;
+  // a read-only view of the ids (equality does not care about their sign)
+  const cv::Mat ids(height, width, CV_32S, const_cast<std::uint32_t*>(mask.ids.data()));
+  cv::Mat change(height, width, CV_8U, cv::Scalar(0)), down;
+  if (width > 1) {
+    cv::Mat right = change.colRange(0, width - 1);
+    cv::compare(ids.colRange(0, width - 1), ids.colRange(1, width), right, cv::CMP_NE);
+  }
+  if (height > 1) {
+    cv::Mat upper = change.rowRange(0, height - 1);
+    cv::compare(ids.rowRange(0, height - 1), ids.rowRange(1, height), down, cv::CMP_NE);
+    cv::bitwise_or(upper, down, upper);
+  }
+  change.copyTo(edges);
+  if (width > 1) {
+    cv::Mat to = edges.colRange(1, width);
+    cv::bitwise_or(to, change.colRange(0, width - 1), to);
+  }
+  if (height > 1) {
+    cv::Mat to = edges.rowRange(1, height);
+    cv::bitwise_or(to, change.rowRange(0, height - 1), to);
   }
   if (radius > 1) {
     const int k = 2 * (radius - 1) + 1;
@@ -60,12 +79,17 @@ bool isFlying(const DepthImage& depth, int u, int v, float z, const PipelineOpti
 // Median of the object's own valid depths in the (2r+1) x (2r+1) window around (u, v); the
 // pixel's own depth when fewer than half of the window are valid (no support for a robust
 // estimate). Of an even count, the upper of the two middle values.
-// This runs for every surviving object pixel (~200k per scene); a selection per pixel was most of
-// the lifting time. Pixels come in raster order, so the window's values are kept sorted and slid
-// along the row: one column leaves, one column enters (each sorted, seven values for r = 3),
-// merged in one pass. The window holds exactly the multiset a fresh gather would, so the median
-// is the same value, not an approximation. A new row, another id or a jump of more than a
-// window width starts the window afresh.
+// This runs for every surviving object pixel (~260k per scene), so it is incremental. Pixels come
+// in raster order and the window slides along the row: one column leaves, one enters. Each column
+// of the window is kept sorted (gathered once, when it enters), and the window remembers a
+// current value m with, per column, how many of its values are below m and how many at most m.
+// Sliding only updates those counts for the two columns; m is then walked to the value of the
+// wanted rank, one distinct value at a time, by taking the smallest next (or largest previous)
+// value over the columns. Neighbouring windows share all but two columns, so m moves by a few
+// ranks: a few comparisons per column, where keeping the whole window sorted cost a pass over it
+// per entering and leaving value. m is always a value of the window, the one of that rank, so
+// the result is exactly the sorted window's middle value, not an approximation. A new row,
+// another id or a jump of more than a window width starts the window afresh.
 class WindowMedian {
  public:
   WindowMedian(const DepthImage& depth, const InstanceMask& mask, int r)
@@ -74,11 +98,11 @@ class WindowMedian {
         r_(r),
         side_(static_cast<std::size_t>(2 * r + 1)),
         window_(side_ * side_),
-        sorted_(window_),
-        next_(window_),
-        columns_(side_ * (side_ + 2)),
-        column_size_(side_ + 2) {}
+        stride_(side_ + 2),
+        values_(side_ * stride_),
+        columns_(side_) {}
 
+  // (u, v) must hold a valid depth of a non-zero id: it seeds m on a fresh window
   float operator()(int u, int v) {
     const std::uint32_t id = mask_.at(u, v);
     if (v != v_ || id != id_ || u <= u_ || u - u_ > 2 * r_ + 1) {
@@ -87,122 +111,173 @@ class WindowMedian {
       while (u_ < u) slide();
     }
     if (2 * n_ < window_) return depth_.at(u, v);
-    return sorted_[n_ / 2];
+    settle();
+    return m_;
   }
 
  private:
-  // The valid depths of id_ in column x of the window's rows, sorted (insertion sort of at most
-  // 2r+1 values). Columns are kept in a ring of 2r+3 slots by x (the window, the entering column
-  // and the leaving one, which must not share a slot): each is gathered once when it enters the
-  // window and found again when it leaves.
-  const float* column(int x, std::size_t* n) {
-    if (x < 0 || x >= depth_.width) {
-      *n = 0;
-      return nullptr;
-    }
-    const std::size_t slot = static_cast<std::size_t>(x) % (side_ + 2);
-    float* out = columns_.data() + slot * side_;
-    if (column_x_[slot] == x) {
-      *n = column_size_[slot];
-      return out;
-    }
+  // A column's sorted values sit at values_[slot * stride_ + 1 ...], between a -inf and a +inf
+  // sentinel, so the walk in settle() reads its neighbours of m without bounds checks.
+  struct Column {
+    std::size_t size = 0;
+    std::size_t below = 0;  // values < m_
+    std::size_t upto = 0;   // values <= m_
+  };
+
+  float* valuesOf(std::size_t slot) { return values_.data() + slot * stride_ + 1; }
+
+  // the window's columns are u - r .. u + r: x + r >= 0, and one slot per column
+  std::size_t slotOf(int x) const { return static_cast<std::size_t>(x + r_) % side_; }
+
+  // The valid depths of id_ in column x of rows v_ - r .. v_ + r, sorted, into x's slot, with
+  // their counts against m_. The column is sorted by a fixed network (odd-even transposition,
+  // other values as +inf so they sort last): noisy depths made the branches of an insertion
+  // sort mispredict.
+  void gather(int x) {
+    const std::size_t slot = slotOf(x);
+    float* out = valuesOf(slot);
+    Column& c = columns_[slot];
     std::size_t count = 0;
-    const std::size_t width = static_cast<std::size_t>(depth_.width);
-    const float* z_col = depth_.depth_m.data() + static_cast<std::size_t>(x);
-    const std::uint32_t* id_col = mask_.ids.data() + static_cast<std::size_t>(x);
-    for (int y = std::max(0, v_ - r_); y <= std::min(depth_.height - 1, v_ + r_); ++y) {
-      const float z = z_col[static_cast<std::size_t>(y) * width];
-      if (!(z > 0) || id_col[static_cast<std::size_t>(y) * width] != id_) continue;
-      std::size_t k = count++;
-      for (; k > 0 && out[k - 1] > z; --k) out[k] = out[k - 1];
-      out[k] = z;
+    if (x >= 0 && x < depth_.width) {
+      const std::size_t width = static_cast<std::size_t>(depth_.width);
+      const float* z_col = depth_.depth_m.data() + static_cast<std::size_t>(x);
+      const std::uint32_t* id_col = mask_.ids.data() + static_cast<std::size_t>(x);
+      const int y0 = v_ - r_;
+      for (std::size_t k = 0; k < side_; ++k) {
+        const int y = y0 + static_cast<int>(k);
+        const bool inside = y >= 0 && y < depth_.height;
+        const float z = inside ? z_col[static_cast<std::size_t>(y) * width] : 0.0f;
+        const bool valid = z > 0 && inside && id_col[static_cast<std::size_t>(y) * width] == id_;
+        out[k] = valid ? z : std::numeric_limits<float>::infinity();
+        count += valid ? 1u : 0u;
+      }
+      for (std::size_t pass = 0; pass < side_; ++pass)
+        for (std::size_t j = pass & 1; j + 1 < side_; j += 2) {
+          const float a = out[j], b = out[j + 1];
+          out[j] = std::min(a, b);
+          out[j + 1] = std::max(a, b);
+        }
     }
-    column_x_[slot] = x;
-    column_size_[slot] = count;
-    *n = count;
-    return out;
+    out[-1] = -std::numeric_limits<float>::infinity();
+    out[count] = std::numeric_limits<float>::infinity();
+    c.size = count;
+    c.below = c.upto = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      c.below += out[k] < m_ ? 1u : 0u;
+      c.upto += out[k] <= m_ ? 1u : 0u;
+    }
+    n_ += c.size;
+    below_ += c.below;
+    upto_ += c.upto;
   }
 
   void restart(int u, int v, std::uint32_t id) {
     u_ = u;
     v_ = v;
     id_ = id;
-    std::fill(column_x_.begin(), column_x_.end(), -1);  // the ring belongs to one row and id
-    n_ = 0;
-    for (int x = u - r_; x <= u + r_; ++x) {
-      std::size_t n = 0;
-      const float* c = column(x, &n);
-      std::copy(c, c + n, sorted_.data() + n_);
-      n_ += n;
-    }
-    std::sort(sorted_.begin(), sorted_.begin() + static_cast<std::ptrdiff_t>(n_));
+    m_ = depth_.at(u, v);
+    n_ = below_ = upto_ = 0;
+    for (int x = u - r_; x <= u + r_; ++x) gather(x);
   }
 
-  // the number of a[0, n) below x; iterations are independent, so this vectorises
-  static std::size_t countBelow(const float* a, std::size_t n, float x) {
-    std::uint32_t c = 0;
-    for (std::size_t i = 0; i < n; ++i) c += a[i] < x ? 1u : 0u;
-    return c;
-  }
-
-  // The window moves one pixel right: drop column u - r, merge in column u + r + 1. Where each
-  // leaving and entering value sits is found by counting (no chain of dependent loads and
-  // unpredictable branches, which a two-pointer merge over the window is), then the window is
-  // moved in at most 2r+2 contiguous pieces.
+  // the window moves one pixel right: column u - r leaves, u + r + 1 enters (the same slot)
   void slide() {
-    std::size_t n_out = 0, n_in = 0;
-    const float* leaving = column(u_ - r_, &n_out);
-    const float* entering = column(u_ + r_ + 1, &n_in);
+    const Column& leaving = columns_[slotOf(u_ - r_)];
+    n_ -= leaving.size;
+    below_ -= leaving.below;
+    upto_ -= leaving.upto;
+    gather(u_ + r_ + 1);
     ++u_;
-    float* a = sorted_.data();
-    std::size_t n = n_;
-    if (n_out > 0) {
-      // leaving is a sub-multiset of the window: value j sits after the window's smaller values
-      // and after the leaving values equal to it that come before it
-      std::size_t* at = at_.data();
-      for (std::size_t j = 0, equal = 0; j < n_out; ++j) {
-        equal = j > 0 && leaving[j] == leaving[j - 1] ? equal + 1 : 0;
-        at[j] = countBelow(a, n, leaving[j]) + equal;
+  }
+
+  // Walk m_ to the value of rank n_ / 2: while fewer than rank + 1 values are <= m_, the next
+  // distinct value above m_ is the smallest of the columns' first values above it; while more
+  // than rank values are below m_, the largest of their last values below it. A column's counts
+  // against the new m_ are then its old counts on one side and a count over its (at most 2r+1)
+  // values on the other: a fixed loop, where stepping over runs of equal values (quantised depths)
+  // was a branch that mispredicted.
+  void settle() {
+    const std::size_t rank = n_ / 2;
+    while (upto_ <= rank) {
+      float next = std::numeric_limits<float>::infinity();
+      for (std::size_t s = 0; s < side_; ++s) next = std::min(next, valuesOf(s)[columns_[s].upto]);
+      m_ = next;
+      below_ = upto_ = 0;
+      for (std::size_t s = 0; s < side_; ++s) {
+        Column& c = columns_[s];
+        const float* a = valuesOf(s);
+        c.below = c.upto;
+        c.upto = 0;
+        for (std::size_t k = 0; k < c.size; ++k) c.upto += a[k] <= m_ ? 1u : 0u;
+        below_ += c.below;
+        upto_ += c.upto;
       }
-      std::size_t write = at[0];
-      for (std::size_t j = 0; j < n_out; ++j) {
-        const std::size_t from = at[j] + 1, to = j + 1 < n_out ? at[j + 1] : n;
-        std::copy(a + from, a + to, a + write);
-        write += to - from;
-      }
-      n = write;
     }
-    if (n_in > 0) {
-      float* out = next_.data();
-      std::size_t k = 0, previous = 0;
-      for (std::size_t j = 0; j < n_in; ++j) {
-        const std::size_t at = countBelow(a, n, entering[j]);
-        std::copy(a + previous, a + at, out + k);
-        k += at - previous;
-        out[k++] = entering[j];
-        previous = at;
+    while (below_ > rank) {
+      float previous = -std::numeric_limits<float>::infinity();
+      for (std::size_t s = 0; s < side_; ++s)
+        previous = std::max(previous, valuesOf(s)[static_cast<std::ptrdiff_t>(columns_[s].below) - 1]);
+      m_ = previous;
+      below_ = upto_ = 0;
+      for (std::size_t s = 0; s < side_; ++s) {
+        Column& c = columns_[s];
+        const float* a = valuesOf(s);
+        c.upto = c.below;
+        c.below = 0;
+        for (std::size_t k = 0; k < c.size; ++k) c.below += a[k] < m_ ? 1u : 0u;
+        below_ += c.below;
+        upto_ += c.upto;
       }
-      std::copy(a + previous, a + n, out + k);
-      k += n - previous;
-      sorted_.swap(next_);
-      n = k;
     }
-    n_ = n;
   }
 
   const DepthImage& depth_;
   const InstanceMask& mask_;
   int r_;
-  std::size_t side_, window_;
+  std::size_t side_, window_, stride_;
   int u_ = -1, v_ = -1;
   std::uint32_t id_ = 0;
-  std::vector<float> sorted_, next_;  // the window's values, sorted: the first n_
-  std::size_t n_ = 0;
-  std::vector<float> columns_;  // ring of sorted columns, side_ floats per slot
-  std::vector<std::size_t> at_ = std::vector<std::size_t>(side_);  // where the leaving values sit
-  std::vector<std::size_t> column_size_;
-  std::vector<int> column_x_ = std::vector<int>(column_size_.size(), -1);
+  float m_ = 0;
+  std::size_t n_ = 0, below_ = 0, upto_ = 0;  // over the window: values, < m_, <= m_
+  std::vector<float> values_;                 // side_ slots of stride_ floats
+  std::vector<Column> columns_;               // by slot
 };
+
+// task(i) for every i in [0, count), on up to `threads` threads (0: one per core), the calling
+// thread included. Tasks write only their own outputs, so the result does not depend on the
+// thread count or on which thread ran what. The first exception a task throws is rethrown here,
+// after every thread has finished; a thread that cannot be started leaves its share to the others.
+void parallelFor(std::size_t count, int threads, const std::function<void(std::size_t)>& task) {
+  std::size_t workers = threads > 0 ? static_cast<std::size_t>(threads) : std::thread::hardware_concurrency();
+  workers = std::min(std::max<std::size_t>(workers, 1), count);
+  if (workers <= 1) {
+    for (std::size_t i = 0; i < count; ++i) task(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+  const auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < count;) {
+      try {
+        task(i);
+      } catch (...) {
+        if (!failed.exchange(true)) error = std::current_exception();
+        next = count;  // no new tasks
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  try {
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+  } catch (const std::system_error&) {
+    // fewer threads than asked for: the ones running share all tasks
+  }
+  work();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
 
 std::string objectName(const SceneDescription& scene, std::uint32_t id) {
   if (const SceneObject* o = scene.findObject(id); o && !o->name.empty()) return o->name;
@@ -211,111 +286,212 @@ std::string objectName(const SceneDescription& scene, std::uint32_t id) {
 
 }  // namespace
 
-LiftedView liftView(const SceneCamera& camera, const View& view, const PipelineOptions& options) {
-  LiftedView out;
-  out.camera_index = view.camera_index;
+namespace {
+
+// A pixel that survives the rejection tests, with its (median-filtered) depth.
+struct Accepted {
+  int u, v;
+  float z;
+};
+
+// What every band of a view needs: its edge band, and the ids of its mask (sorted, without 0)
+// with their pixel counts.
+struct ViewMasks {
+  cv::Mat band;
+  std::vector<std::uint32_t> ids;
+  std::vector<std::size_t> pixels;
+};
+
+ViewMasks prepareView(const View& view, const PipelineOptions& options) {
+  ViewMasks out;
+  if (options.erode_px > 0) out.band = edgeBand(view.mask, options.erode_px);
+  // ids come in runs along a row, so the list is searched only when the id changes
+  std::uint32_t last_id = 0;
+  std::size_t last_slot = 0;
+  for (const std::uint32_t id : view.mask.ids) {
+    if (id == 0) continue;
+    if (id != last_id) {
+      auto it = std::lower_bound(out.ids.begin(), out.ids.end(), id);
+      if (it == out.ids.end() || *it != id) {
+        out.pixels.insert(out.pixels.begin() + (it - out.ids.begin()), 0);
+        it = out.ids.insert(it, id);
+      }
+      last_id = id;
+      last_slot = static_cast<std::size_t>(it - out.ids.begin());
+    }
+    ++out.pixels[last_slot];
+  }
+  return out;
+}
+
+// The surviving pixels of rows [v0, v1) of a view, by slot of ViewMasks::ids, in raster order.
+struct Rows {
+  std::vector<std::vector<Accepted>> accepted;
+  std::vector<Accepted> background;
+  std::size_t rejected_range = 0, rejected_edge = 0, rejected_flying = 0;
+};
+
+Rows selectRows(const View& view, const ViewMasks& masks, const PipelineOptions& options, int v0, int v1) {
   const DepthImage& depth = view.depth;
   const InstanceMask& mask = view.mask;
-  const cv::Mat band = options.erode_px > 0 ? edgeBand(mask, options.erode_px) : cv::Mat();
+  const std::size_t width = static_cast<std::size_t>(std::max(0, depth.width));
+  Rows out;
+  out.accepted.resize(masks.ids.size());
+  // room for the band's share of each id's pixels (a guess: ids are not spread evenly over rows)
+  const int height = std::max(1, depth.height);
+  for (std::size_t k = 0; k < masks.ids.size(); ++k)
+    out.accepted[k].reserve(masks.pixels[k] * static_cast<std::size_t>(v1 - v0) / static_cast<std::size_t>(height));
+  const int stride = std::max(1, options.background_stride_px);
+  WindowMedian median(depth, mask, std::max(0, options.depth_median_px));
+  const auto consider = [&](int u, int v, std::int32_t slot) {
+    const std::size_t i = static_cast<std::size_t>(v) * width + static_cast<std::size_t>(u);
+    float z = depth.depth_m[i];
+    if (!(z > 0)) return;
+    if (z < options.depth_min_m || z > options.depth_max_m) {
+      ++out.rejected_range;
+      return;
+    }
+    if (!masks.band.empty() && masks.band.at<std::uint8_t>(v, u)) {
+      if (slot >= 0) ++out.rejected_edge;
+      return;
+    }
+    if (isFlying(depth, u, v, z, options)) {
+      if (slot >= 0) ++out.rejected_flying;
+      return;
+    }
+    if (slot < 0) {
+      out.background.push_back({u, v, z});
+      return;
+    }
+    if (options.depth_median_px > 0) z = median(u, v);
+    out.accepted[static_cast<std::size_t>(slot)].push_back({u, v, z});
+  };
+  // along each row, runs of one id: a background run is visited only at the sampled columns of
+  // the sampled rows (the plane needs background sparsely), an object run at every pixel
+  for (int v = v0; v < v1; ++v) {
+    const bool background_row = v % stride == 0;
+    const std::uint32_t* row_ids = mask.ids.data() + static_cast<std::size_t>(v) * width;
+    for (int u = 0; u < depth.width;) {
+      const std::uint32_t id = row_ids[u];
+      int end = u + 1;
+      while (end < depth.width && row_ids[end] == id) ++end;
+      if (id != 0) {
+        const auto slot = static_cast<std::int32_t>(std::lower_bound(masks.ids.begin(), masks.ids.end(), id) -
+                                                    masks.ids.begin());
+        for (int x = u; x < end; ++x) consider(x, v, slot);
+      } else if (background_row) {
+        for (int x = (u + stride - 1) / stride * stride; x < end; x += stride) consider(x, v, -1);
+      }
+      u = end;
+    }
+  }
+  return out;
+}
+
+// Lift pixels into columns first.. of *to: pinhole (with skew) in closed form, through the
+// camera model when it is distorted.
+void liftInto(const SceneCamera& camera, const std::vector<Accepted>& from, Eigen::Matrix3Xd* to, Eigen::Index first) {
   const Eigen::Isometry3d& T_base_camera = camera.model.T_base_camera;
   const bool distorted = camera.model.hasDistortion();
   const double fx = camera.model.fx(), fy = camera.model.fy();
   const double cx = camera.model.cx(), cy = camera.model.cy();
   const double skew = camera.model.K(0, 1);
-  const std::size_t width = static_cast<std::size_t>(std::max(0, depth.width));
-
-  // the ids of the mask (sorted, without 0) and their pixel counts; ids come in runs along a
-  // row, so a pixel's slot is looked up only when its id differs from the previous pixel's
-  std::vector<std::uint32_t>& ids = out.ids;
-  std::vector<std::size_t>& pixels = out.mask_pixels;
-  std::uint32_t last_id = 0;
-  std::int32_t last_slot = -1;
-  for (const std::uint32_t id : mask.ids) {
-    if (id == 0) continue;
-    if (id != last_id) {
-      auto it = std::lower_bound(ids.begin(), ids.end(), id);
-      if (it == ids.end() || *it != id) {
-        pixels.insert(pixels.begin() + (it - ids.begin()), 0);
-        it = ids.insert(it, id);
-      }
-      last_id = id;
-      last_slot = static_cast<std::int32_t>(it - ids.begin());
+  for (std::size_t k = 0; k < from.size(); ++k) {
+    const int u = from[k].u, v = from[k].v;
+    const double z = from[k].z;
+    Eigen::Vector3d p_camera;
+    if (distorted) {
+      p_camera = camera.model.unproject(Eigen::Vector2d(u, v), z);
+    } else {
+      const double y = (v - cy) / fy;
+      p_camera = Eigen::Vector3d(((u - cx) - skew * y) / fx * z, y * z, z);
     }
-    ++pixels[static_cast<std::size_t>(last_slot)];
+    to->col(first + static_cast<Eigen::Index>(k)) = T_base_camera * p_camera;
   }
-  const auto slotOf = [&](std::uint32_t id) {
-    if (id == 0) return std::int32_t{-1};
-    if (id != last_id) {
-      last_id = id;
-      last_slot = static_cast<std::int32_t>(std::lower_bound(ids.begin(), ids.end(), id) - ids.begin());
-    }
-    return last_slot;
-  };
+}
 
-  // which pixels survive, and their (median-filtered) depth; lifted afterwards into matrices
-  // allocated once at their final size
-  struct Accepted {
-    std::uint32_t pixel;
-    float z;
-  };
-  std::vector<std::vector<Accepted>> accepted(ids.size());
-  for (std::size_t k = 0; k < ids.size(); ++k) accepted[k].reserve(pixels[k]);
-  std::vector<Accepted> background;
-  const int stride = std::max(1, options.background_stride_px);
-  background.reserve((width / static_cast<std::size_t>(stride) + 1) *
-                     (static_cast<std::size_t>(std::max(0, depth.height)) / static_cast<std::size_t>(stride) + 1));
-  WindowMedian median(depth, mask, std::max(0, options.depth_median_px));
-  for (int v = 0; v < depth.height; ++v) {
-    const bool background_row = v % stride == 0;
-    const std::size_t row = static_cast<std::size_t>(v) * width;
-    for (int u = 0; u < depth.width; ++u) {
-      const std::size_t i = row + static_cast<std::size_t>(u);
-      const std::int32_t slot = slotOf(mask.ids[i]);
-      // background pixels are only needed sparsely, for the table plane
-      if (slot < 0 && (!background_row || u % stride != 0)) continue;
-      float z = depth.depth_m[i];
-      if (!(z > 0)) continue;
-      if (z < options.depth_min_m || z > options.depth_max_m) {
-        ++out.rejected_range;
-        continue;
-      }
-      if (!band.empty() && band.at<std::uint8_t>(v, u)) {
-        if (slot >= 0) ++out.rejected_edge;
-        continue;
-      }
-      if (isFlying(depth, u, v, z, options)) {
-        if (slot >= 0) ++out.rejected_flying;
-        continue;
-      }
-      if (slot < 0) {
-        background.push_back({static_cast<std::uint32_t>(i), z});
-        continue;
-      }
-      if (options.depth_median_px > 0) z = median(u, v);
-      accepted[static_cast<std::size_t>(slot)].push_back({static_cast<std::uint32_t>(i), z});
-    }
+// Removes the columns with a non-finite entry, keeping the order; returns how many went.
+std::size_t dropNonFiniteColumns(Eigen::Matrix3Xd* m) {
+  Eigen::Index kept = 0;
+  for (Eigen::Index c = 0; c < m->cols(); ++c) {
+    if (!m->col(c).allFinite()) continue;
+    if (kept != c) m->col(kept) = m->col(c);
+    ++kept;
   }
+  const auto dropped = static_cast<std::size_t>(m->cols() - kept);
+  if (dropped) m->conservativeResize(3, kept);
+  return dropped;
+}
 
-  // lift: pinhole (with skew) in closed form, through the camera model when it is distorted
-  const auto lift = [&](const std::vector<Accepted>& from, Eigen::Matrix3Xd* to) {
-    to->resize(3, static_cast<Eigen::Index>(from.size()));
-    for (std::size_t k = 0; k < from.size(); ++k) {
-      const int u = static_cast<int>(from[k].pixel % width), v = static_cast<int>(from[k].pixel / width);
-      const double z = from[k].z;
-      Eigen::Vector3d p_camera;
-      if (distorted) {
-        p_camera = camera.model.unproject(Eigen::Vector2d(u, v), z);
-      } else {
-        const double y = (v - cy) / fy;
-        p_camera = Eigen::Vector3d(((u - cx) - skew * y) / fx * z, y * z, z);
-      }
-      to->col(static_cast<Eigen::Index>(k)) = T_base_camera * p_camera;
-    }
+// Rows per task: views come in bands so that two or more threads share out three views evenly
+// (a whole view per thread left one thread with two); bands see the whole view, and the median
+// starts afresh on every row anyway, so banding changes no value.
+constexpr int kBandRows = 48;
+
+// liftView for several views at once, their bands shared out over options.threads: select per
+// band, then allocate every matrix at its final size, then lift each band into its columns.
+std::vector<LiftedView> liftViews(const std::vector<const SceneCamera*>& cameras, const std::vector<const View*>& views,
+                                  const PipelineOptions& options) {
+  std::vector<ViewMasks> masks(views.size());
+  parallelFor(views.size(), options.threads, [&](std::size_t i) { masks[i] = prepareView(*views[i], options); });
+  struct Band {
+    std::size_t view;
+    int v0, v1;
   };
-  out.points.resize(ids.size());  // every id of the mask, even with no valid depth
-  for (std::size_t k = 0; k < ids.size(); ++k) lift(accepted[k], &out.points[k]);
-  lift(background, &out.background);
+  std::vector<Band> bands;
+  for (std::size_t i = 0; i < views.size(); ++i)
+    for (int v0 = 0; v0 < views[i]->depth.height; v0 += kBandRows)
+      bands.push_back({i, v0, std::min(views[i]->depth.height, v0 + kBandRows)});
+  std::vector<Rows> rows(bands.size());
+  parallelFor(bands.size(), options.threads, [&](std::size_t b) {
+    rows[b] = selectRows(*views[bands[b].view], masks[bands[b].view], options, bands[b].v0, bands[b].v1);
+  });
+
+  // where each band's points go: bands in row order, so each id's points stay in raster order
+  std::vector<LiftedView> out(views.size());
+  std::vector<std::vector<Eigen::Index>> first(bands.size());  // per band: per slot, then background
+  std::vector<std::vector<Eigen::Index>> count(views.size());
+  for (std::size_t i = 0; i < views.size(); ++i) count[i].assign(masks[i].ids.size() + 1, 0);
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    std::vector<Eigen::Index>& c = count[bands[b].view];
+    LiftedView& l = out[bands[b].view];
+    first[b] = c;
+    for (std::size_t k = 0; k < rows[b].accepted.size(); ++k) c[k] += static_cast<Eigen::Index>(rows[b].accepted[k].size());
+    c.back() += static_cast<Eigen::Index>(rows[b].background.size());
+    l.rejected_range += rows[b].rejected_range;
+    l.rejected_edge += rows[b].rejected_edge;
+    l.rejected_flying += rows[b].rejected_flying;
+  }
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    LiftedView& l = out[i];
+    l.camera_index = views[i]->camera_index;
+    l.ids = std::move(masks[i].ids);
+    l.mask_pixels = std::move(masks[i].pixels);
+    l.points.resize(l.ids.size());  // every id of the mask, even with no valid depth
+    for (std::size_t k = 0; k < l.ids.size(); ++k) l.points[k].resize(3, count[i][k]);
+    l.background.resize(3, count[i].back());
+  }
+  parallelFor(bands.size(), options.threads, [&](std::size_t b) {
+    const SceneCamera& camera = *cameras[bands[b].view];
+    LiftedView& l = out[bands[b].view];
+    for (std::size_t k = 0; k < rows[b].accepted.size(); ++k) liftInto(camera, rows[b].accepted[k], &l.points[k], first[b][k]);
+    liftInto(camera, rows[b].background, &l.background, first[b].back());
+  });
+  // a distorted camera's model has no ray for some pixels (a fisheye beyond 90 degrees, a
+  // plumb-bob polynomial past its fold): such a depth is outside what the model can place
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    if (!cameras[i]->model.hasDistortion()) continue;
+    LiftedView& l = out[i];
+    for (auto& m : l.points) l.rejected_range += dropNonFiniteColumns(&m);
+    l.rejected_range += dropNonFiniteColumns(&l.background);
+  }
   return out;
+}
+
+}  // namespace
+
+LiftedView liftView(const SceneCamera& camera, const View& view, const PipelineOptions& options) {
+  return std::move(liftViews({&camera}, {&view}, options).front());
 }
 
 std::vector<ObjectCloud> fuseObjects(const SceneDescription& scene, const std::vector<LiftedView>& views) {
@@ -456,15 +632,18 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
 
   // lift
   auto t0 = Clock::now();
-  std::vector<LiftedView> lifted;
-  lifted.reserve(views.size());
-  for (const auto& view : views) {
+  for (const auto& view : views)
     if (view.camera_index >= scene.cameras.size())
       return Diagnostics{{scene.root_dir, 0, 0, "cameras", "a view refers to camera " +
                                                              std::to_string(view.camera_index) + " of " +
                                                              std::to_string(scene.cameras.size())}};
-    lifted.push_back(liftView(scene.cameras[view.camera_index], view, options));
+  std::vector<const SceneCamera*> cameras;
+  std::vector<const View*> view_pointers;
+  for (const auto& view : views) {
+    cameras.push_back(&scene.cameras[view.camera_index]);
+    view_pointers.push_back(&view);
   }
+  const std::vector<LiftedView> lifted = liftViews(cameras, view_pointers, options);
   result.times.lift_ms = msSince(t0);
 
   // fuse
@@ -474,7 +653,13 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
 
   // clean
   t0 = Clock::now();
-  for (auto& cloud : result.clouds) cleanCloud(&cloud, options);
+  // the largest clouds first, so that no thread starts a large one when the others are done
+  std::vector<std::size_t> by_size(result.clouds.size());
+  for (std::size_t i = 0; i < by_size.size(); ++i) by_size[i] = i;
+  std::stable_sort(by_size.begin(), by_size.end(), [&](std::size_t a, std::size_t b) {
+    return result.clouds[a].raw_points > result.clouds[b].raw_points;
+  });
+  parallelFor(by_size.size(), options.threads, [&](std::size_t i) { cleanCloud(&result.clouds[by_size[i]], options); });
   result.times.clean_ms = msSince(t0);
 
   // table plane
@@ -508,16 +693,14 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
 
   // boxes
   t0 = Clock::now();
-  for (const auto& cloud : result.clouds) {
-    if (cloud.role != ObjectRole::kObstacle) continue;
-    if (static_cast<std::size_t>(cloud.points_base.cols()) < options.min_points) {
-      std::ostringstream w;
-      w << "object " << cloud.name << " (id " << cloud.id << ") skipped: " << cloud.points_base.cols()
-        << " points after cleaning (" << cloud.raw_points << " lifted from " << cloud.mask_pixels
-        << " mask pixels), fewer than " << options.min_points;
-      result.warnings.push_back(w.str());
-      continue;
-    }
+  // fitted in parallel, reported in cloud order
+  const auto enough = [&](const ObjectCloud& cloud) {
+    return static_cast<std::size_t>(cloud.points_base.cols()) >= options.min_points;
+  };
+  std::vector<std::optional<Result<BoxFit>>> fits(result.clouds.size());
+  parallelFor(result.clouds.size(), options.threads, [&](std::size_t i) {
+    const ObjectCloud& cloud = result.clouds[i];
+    if (cloud.role != ObjectRole::kObstacle || !enough(cloud)) return;
     bool occluded = false;
     if (result.table && options.support_completion) {
       const double lowest =
@@ -525,7 +708,20 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
       if (lowest > options.support_gap_m)
         occluded = freeSpaceBelow(cloud, *result.table, scene, views) < options.free_space_fraction;
     }
-    auto fit = fitObjectBox(cloud, result.table, options, occluded);
+    fits[i] = fitObjectBox(cloud, result.table, options, occluded);
+  });
+  for (std::size_t i = 0; i < result.clouds.size(); ++i) {
+    const ObjectCloud& cloud = result.clouds[i];
+    if (cloud.role != ObjectRole::kObstacle) continue;
+    if (!enough(cloud)) {
+      std::ostringstream w;
+      w << "object " << cloud.name << " (id " << cloud.id << ") skipped: " << cloud.points_base.cols()
+        << " points after cleaning (" << cloud.raw_points << " lifted from " << cloud.mask_pixels
+        << " mask pixels), fewer than " << options.min_points;
+      result.warnings.push_back(w.str());
+      continue;
+    }
+    const Result<BoxFit>& fit = *fits[i];
     if (!fit) {
       result.warnings.push_back(fit.errors().front().message);
       continue;

@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <random>
 
 namespace tangent::perception {
@@ -40,6 +42,11 @@ View blockView(const SceneCamera& cam, int u0, int u1, int v0, int v1, double to
       v.mask.ids[static_cast<std::size_t>(y * cam.model.width + x)] = 1;
     }
   return v;
+}
+
+// Eigen's == needs equal sizes
+bool sameMatrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && a == b;
 }
 
 SceneDescription oneCameraScene() {
@@ -96,6 +103,40 @@ TEST(Pipeline, LiftingUndistortsPixelCoordinates) {
   EXPECT_LT(worst, 1e-4);
 }
 
+// A fisheye camera looking down: every lifted point lies on the block top and re-projects onto
+// its own pixel; pixels whose ray is 90 degrees or more off the axis (the image corners of this
+// equidistant lens) are dropped as out of range, not lifted to NaN.
+TEST(Pipeline, LiftingThroughAFisheyeModel) {
+  auto cam = downCamera();
+  cam.model.distortion_model = calib::DistortionModel::kFisheye;
+  cam.model.distortion = {0.0, 0.0, 0.0, 0.0, 0.0};  // equidistant: radius = f theta
+  cam.model.K(0, 0) = cam.model.K(1, 1) = 50;        // 90 degrees at 78.5 px from the centre
+  PipelineOptions o;
+  o.erode_px = 0;
+  o.discontinuity_abs_m = 1.0;
+  const View view = blockView(cam, 0, cam.model.width, 0, cam.model.height, 0.2);
+  const LiftedView lifted = liftView(cam, view, o);
+  ASSERT_EQ(lifted.points.size(), 1u);
+  ASSERT_GT(lifted.points[0].cols(), 0);
+  EXPECT_TRUE(lifted.points[0].allFinite());
+  std::size_t beyond = 0;
+  for (int v = 0; v < cam.model.height; ++v)
+    for (int u = 0; u < cam.model.width; ++u)
+      if (!cam.model.undistortNormalized(Eigen::Vector2d(u, v)).allFinite()) ++beyond;
+  ASSERT_GT(beyond, 0u);
+  EXPECT_EQ(static_cast<std::size_t>(lifted.points[0].cols()) + beyond, lifted.mask_pixels[0]);
+  EXPECT_EQ(lifted.rejected_range, beyond);
+  double worst = 0;
+  for (Eigen::Index i = 0; i < lifted.points[0].cols(); i += 5) {
+    const Eigen::Vector3d p_camera = cam.model.T_base_camera.inverse() * lifted.points[0].col(i);
+    EXPECT_NEAR(p_camera.z(), 0.8, 1e-6);
+    const auto px = cam.model.project(p_camera);
+    ASSERT_TRUE(px);
+    worst = std::max(worst, std::abs(px->x() - std::round(px->x())) + std::abs(px->y() - std::round(px->y())));
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST(Pipeline, ErosionRejectsPixelsNearMaskEdges) {
   const auto cam = downCamera();
   PipelineOptions o;
@@ -125,13 +166,12 @@ TEST(Pipeline, FlyingPixelsAndOutOfRangeDepthsAreRejected) {
   for (Eigen::Index i = 0; i < lifted.points[0].cols(); ++i) EXPECT_NEAR(lifted.points[0](2, i), 0.1, 1e-6);
 }
 
-// The in-mask median is computed incrementally (a window slid along each row); it must give the
-// value a fresh gather-and-select gives at every pixel: ragged masks, holes, image borders, and
-// ids that interleave along a row.
-TEST(Pipeline, InMaskMedianMatchesABruteForceMedian) {
-  const auto cam = downCamera();
+// Random ids in blobs of 5 x 4 pixels, so runs are short and ids interleave along a row; depths
+// in [0.5, 0.9] m with 15% holes, rounded to `step_m` when it is > 0 (sensor quantisation: many
+// equal values in a window).
+View blobView(const SceneCamera& cam, unsigned seed, float step_m) {
   const int w = cam.model.width, h = cam.model.height;
-  std::mt19937 rng(13);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<float> depth(0.5f, 0.9f);
   std::uniform_int_distribution<int> id_of(0, 3);
   std::bernoulli_distribution hole(0.15);
@@ -143,42 +183,113 @@ TEST(Pipeline, InMaskMedianMatchesABruteForceMedian) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const auto i = static_cast<std::size_t>(y * w + x);
-      // blobs of 5 x 4 pixels with random ids, so runs are short and ids interleave
-      std::mt19937 blob(static_cast<unsigned>((y / 4) * 1000 + x / 5));
+      std::mt19937 blob(static_cast<unsigned>((y / 4) * 1000 + x / 5) + seed);
       view.mask.ids[i] = static_cast<std::uint32_t>(id_of(blob));
-      view.depth.depth_m[i] = hole(rng) ? 0.0f : depth(rng);
+      const float z = depth(rng);
+      view.depth.depth_m[i] = hole(rng) ? 0.0f : step_m > 0 ? std::round(z / step_m) * step_m : z;
     }
-  for (const int r : {1, 3}) {
+  return view;
+}
+
+// The in-mask median is computed incrementally (a window slid along each row); it must give the
+// value a fresh gather-and-select gives at every pixel: ragged masks, holes, image borders, ids
+// that interleave along a row, and quantised depths (runs of equal values).
+TEST(Pipeline, InMaskMedianMatchesABruteForceMedian) {
+  const auto cam = downCamera();
+  const int w = cam.model.width, h = cam.model.height;
+  for (const float step_m : {0.0f, 0.001f, 0.05f}) {
+    for (const int r : {1, 2, 3}) {
+      const View view = blobView(cam, 13, step_m);
+      PipelineOptions o;
+      o.erode_px = 0;
+      o.discontinuity_abs_m = 10.0;  // keep every pixel: this test is about the median alone
+      o.depth_median_px = r;
+      const LiftedView lifted = liftView(cam, view, o);
+      std::vector<Eigen::Index> next(lifted.ids.size(), 0);
+      std::size_t checked = 0;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const auto i = static_cast<std::size_t>(y * w + x);
+          const std::uint32_t id = view.mask.ids[i];
+          if (id == 0 || !(view.depth.depth_m[i] > 0)) continue;
+          std::vector<float> values;
+          for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
+            for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) {
+              const auto j = static_cast<std::size_t>(yy * w + xx);
+              if (view.mask.ids[j] == id && view.depth.depth_m[j] > 0) values.push_back(view.depth.depth_m[j]);
+            }
+          std::sort(values.begin(), values.end());
+          const float expected =
+              2 * values.size() < static_cast<std::size_t>((2 * r + 1) * (2 * r + 1)) ? view.depth.depth_m[i]
+                                                                                       : values[values.size() / 2];
+          const auto k = static_cast<std::size_t>(std::find(lifted.ids.begin(), lifted.ids.end(), id) - lifted.ids.begin());
+          ASSERT_LT(k, lifted.ids.size());
+          ASSERT_LT(next[k], lifted.points[k].cols());
+          const Eigen::Vector3d p_camera = cam.model.T_base_camera.inverse() * lifted.points[k].col(next[k]++);
+          ASSERT_NEAR(p_camera.z(), expected, 1e-6) << "r " << r << " step " << step_m << " pixel " << x << ", " << y;
+          ++checked;
+        }
+      EXPECT_GT(checked, static_cast<std::size_t>(w * h / 2));
+    }
+  }
+}
+
+// The edge band is built from whole-image comparisons; it must reject exactly the pixels of its
+// definition, evaluated here pixel by pixel: a pixel whose id differs from its right or lower
+// neighbour marks itself and that neighbour, and erode_px = e rejects every pixel within e - 1
+// (Chebyshev) of a mark. Background samples are subject to the same band.
+TEST(Pipeline, EdgeBandMatchesItsDefinition) {
+  const auto cam = downCamera();
+  const int w = cam.model.width, h = cam.model.height;
+  View view = blobView(cam, 29, 0.0f);
+  std::fill(view.depth.depth_m.begin(), view.depth.depth_m.end(), 0.7f);  // every pixel valid, none flying
+  std::vector<char> marked(static_cast<std::size_t>(w * h), 0);
+  const auto id = [&](int x, int y) { return view.mask.ids[static_cast<std::size_t>(y * w + x)]; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool right = x + 1 < w && id(x + 1, y) != id(x, y), down = y + 1 < h && id(x, y + 1) != id(x, y);
+      if (!right && !down) continue;
+      marked[static_cast<std::size_t>(y * w + x)] = 1;
+      if (x + 1 < w) marked[static_cast<std::size_t>(y * w + x + 1)] = 1;
+      if (y + 1 < h) marked[static_cast<std::size_t>((y + 1) * w + x)] = 1;
+    }
+  for (const int erode : {1, 2, 3}) {
     PipelineOptions o;
-    o.erode_px = 0;
-    o.discontinuity_abs_m = 10.0;  // keep every pixel: this test is about the median alone
-    o.depth_median_px = r;
+    o.erode_px = erode;
+    o.depth_median_px = 0;
     const LiftedView lifted = liftView(cam, view, o);
-    std::vector<Eigen::Index> next(lifted.ids.size(), 0);
-    std::size_t checked = 0;
+    std::vector<std::vector<Eigen::Vector2i>> expected(lifted.ids.size());
+    std::size_t rejected = 0, background = 0;
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
-        const auto i = static_cast<std::size_t>(y * w + x);
-        const std::uint32_t id = view.mask.ids[i];
-        if (id == 0 || !(view.depth.depth_m[i] > 0)) continue;
-        std::vector<float> values;
-        for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
-          for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) {
-            const auto j = static_cast<std::size_t>(yy * w + xx);
-            if (view.mask.ids[j] == id && view.depth.depth_m[j] > 0) values.push_back(view.depth.depth_m[j]);
-          }
-        std::sort(values.begin(), values.end());
-        const float expected =
-            2 * values.size() < static_cast<std::size_t>((2 * r + 1) * (2 * r + 1)) ? view.depth.depth_m[i]
-                                                                                     : values[values.size() / 2];
-        const auto k = static_cast<std::size_t>(std::find(lifted.ids.begin(), lifted.ids.end(), id) - lifted.ids.begin());
+        bool in_band = false;
+        for (int yy = std::max(0, y - erode + 1); yy <= std::min(h - 1, y + erode - 1); ++yy)
+          for (int xx = std::max(0, x - erode + 1); xx <= std::min(w - 1, x + erode - 1); ++xx)
+            in_band |= marked[static_cast<std::size_t>(yy * w + xx)] != 0;
+        if (id(x, y) == 0) {
+          background += !in_band && x % o.background_stride_px == 0 && y % o.background_stride_px == 0;
+          continue;
+        }
+        const auto k = static_cast<std::size_t>(std::find(lifted.ids.begin(), lifted.ids.end(), id(x, y)) - lifted.ids.begin());
         ASSERT_LT(k, lifted.ids.size());
-        ASSERT_LT(next[k], lifted.points[k].cols());
-        const Eigen::Vector3d p_camera = cam.model.T_base_camera.inverse() * lifted.points[k].col(next[k]++);
-        ASSERT_NEAR(p_camera.z(), expected, 1e-6) << "r " << r << " pixel " << x << ", " << y;
-        ++checked;
+        if (in_band) {
+          ++rejected;
+        } else {
+          expected[k].emplace_back(x, y);
+        }
       }
-    EXPECT_GT(checked, static_cast<std::size_t>(w * h / 2));
+    EXPECT_EQ(lifted.rejected_edge, rejected) << "erode " << erode;
+    EXPECT_EQ(static_cast<std::size_t>(lifted.background.cols()), background) << "erode " << erode;
+    for (std::size_t k = 0; k < lifted.ids.size(); ++k) {
+      ASSERT_EQ(static_cast<std::size_t>(lifted.points[k].cols()), expected[k].size()) << "erode " << erode;
+      for (std::size_t j = 0; j < expected[k].size(); ++j) {
+        const Eigen::Vector3d p_camera = cam.model.T_base_camera.inverse() * lifted.points[k].col(static_cast<Eigen::Index>(j));
+        const auto px = cam.model.project(p_camera);
+        ASSERT_TRUE(px);
+        ASSERT_NEAR(px->x(), expected[k][j].x(), 1e-6) << "erode " << erode << " id " << lifted.ids[k];
+        ASSERT_NEAR(px->y(), expected[k][j].y(), 1e-6) << "erode " << erode << " id " << lifted.ids[k];
+      }
+    }
   }
 }
 
@@ -221,6 +332,38 @@ TEST(Pipeline, CleaningRemovesStrayPointsAndKeepsTheObject) {
   EXPECT_GE(c.points_base.cols(), n * 97 / 100);
   EXPECT_LT(c.points_base.row(0).maxCoeff(), 0.051);  // every stray point is gone
   EXPECT_LT(c.fit_points.row(0).maxCoeff(), 0.051);
+}
+
+// The voxel grid hashes points into a table that grows as voxels appear; its centroids must be
+// those of a plain ordered map of voxels (sums in point order, voxels in key order), on a cloud
+// of many voxels with several points each and runs of points in one voxel.
+TEST(Pipeline, VoxelGridMatchesAnOrderedMapOfVoxels) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  ObjectCloud c;
+  const int n = 30000;
+  c.points_base.resize(3, n);
+  for (int i = 0; i < n; ++i)
+    c.points_base.col(i) = i % 4 == 0 || i == 0 ? Eigen::Vector3d(u(rng), u(rng), u(rng))
+                                                : Eigen::Vector3d(c.points_base.col(i - 1) + Eigen::Vector3d::Constant(0.0005));
+  const Eigen::Matrix3Xd raw = c.points_base;
+  PipelineOptions o;
+  o.outlier_neighbours = 0;  // every voxel kept: this test is about the grid alone
+  cleanCloud(&c, o);
+  std::map<std::array<std::int64_t, 3>, std::pair<Eigen::Vector3d, int>> voxels;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d f = (raw.col(i) / o.voxel_m).array().floor();
+    auto& [sum, count] = voxels[{static_cast<std::int64_t>(f.x()), static_cast<std::int64_t>(f.y()),
+                                 static_cast<std::int64_t>(f.z())}];
+    if (count == 0) sum.setZero();
+    sum += raw.col(i);
+    ++count;
+  }
+  ASSERT_EQ(static_cast<std::size_t>(c.fit_points.cols()), voxels.size());
+  ASSERT_GT(voxels.size(), 5000u);
+  Eigen::Index j = 0;
+  for (const auto& [key, voxel] : voxels) EXPECT_EQ(c.fit_points.col(j++), voxel.first / voxel.second) << j;
+  EXPECT_TRUE(sameMatrix(c.points_base, raw));
 }
 
 // The outlier removal finds neighbours on a grid; it must keep exactly the points a brute-force
@@ -396,6 +539,41 @@ TEST(Pipeline, RunsEndToEndAndSkipsTargetsAndSparseObjects) {
   EXPECT_TRUE(ghost);
   EXPECT_TRUE(undeclared);
   EXPECT_FALSE(runScenePipeline(scene, {}, o));
+}
+
+// Views, objects and boxes are shared out over threads; every thread count must give the very
+// same result as one thread (the bundled small scene: two views, distortion, several objects).
+TEST(Pipeline, EveryThreadCountGivesTheSameResult) {
+  const auto scene = readSceneDescription(std::string(TANGENT_SOURCE_DIR) + "/data/scenes/tabletop_small");
+  ASSERT_TRUE(scene) << scene.message();
+  const auto views = loadViews(*scene);
+  ASSERT_TRUE(views) << views.message();
+  PipelineOptions o;
+  o.threads = 1;
+  const auto one = runScenePipeline(*scene, *views, o);
+  ASSERT_TRUE(one) << one.message();
+  ASSERT_GE(one->fits.size(), 2u);
+  for (const int threads : {2, 3, 8, 0}) {
+    o.threads = threads;
+    const auto many = runScenePipeline(*scene, *views, o);
+    ASSERT_TRUE(many) << many.message();
+    EXPECT_EQ(many->warnings, one->warnings) << threads;
+    ASSERT_EQ(many->clouds.size(), one->clouds.size()) << threads;
+    for (std::size_t i = 0; i < one->clouds.size(); ++i) {
+      EXPECT_TRUE(sameMatrix(many->clouds[i].points_base, one->clouds[i].points_base)) << threads;
+      EXPECT_TRUE(sameMatrix(many->clouds[i].fit_points, one->clouds[i].fit_points)) << threads;
+    }
+    ASSERT_EQ(many->fits.size(), one->fits.size()) << threads;
+    for (std::size_t i = 0; i < one->fits.size(); ++i) {
+      EXPECT_EQ(many->fits[i].id, one->fits[i].id) << threads;
+      EXPECT_EQ(many->fits[i].box.center_base, one->fits[i].box.center_base) << threads;
+      EXPECT_EQ(many->fits[i].box.R_base_box, one->fits[i].box.R_base_box) << threads;
+      EXPECT_EQ(many->fits[i].box.size_m, one->fits[i].box.size_m) << threads;
+    }
+    ASSERT_TRUE(many->table);
+    EXPECT_EQ(many->table->normal, one->table->normal) << threads;
+    EXPECT_EQ(many->table->offset_m, one->table->offset_m) << threads;
+  }
 }
 
 // A block held 20 cm above the table, seen by a camera from the side: the camera sees the table

@@ -63,23 +63,6 @@ std::string stemSuffixed(const std::string& path, const std::string& suffix_and_
   return (p.parent_path() / (p.stem().string() + suffix_and_ext)).string();
 }
 
-// progress on stderr: one redrawn line on a terminal, a line per step in logs
-class Progress {
- public:
-  explicit Progress(int total) : total_(total), tty_(stderrIsTty()) {}
-  void step(int done, const std::string& what) const {
-    std::cerr << (tty_ ? "\r" : "") << "[" << done + 1 << "/" << total_ << "] " << what << (tty_ ? "          " : "\n")
-              << std::flush;
-  }
-  ~Progress() {
-    if (tty_) std::cerr << "\r" << std::string(70, ' ') << "\r" << std::flush;
-  }
-
- private:
-  int total_;
-  bool tty_;
-};
-
 BoardSpec readBoard(const std::string& path) { return orFail(readBoardSpec(path)); }
 
 CameraModel readCamera(const std::string& path) {

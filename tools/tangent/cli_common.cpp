@@ -29,6 +29,18 @@ CLI::Validator finiteRange(double lo, double hi) {
 
 bool stderrIsTty() { return isatty(STDERR_FILENO) != 0; }
 
+Progress::Progress(int total) : total_(total), tty_(stderrIsTty()) {}
+
+void Progress::step(int done, const std::string& what) const {
+  // the trailing blanks wipe the rest of a longer previous line on a terminal
+  std::cerr << (tty_ ? "\r" : "") << "[" << done + 1 << "/" << total_ << "] " << what << (tty_ ? "          " : "\n")
+            << std::flush;
+}
+
+Progress::~Progress() {
+  if (tty_) std::cerr << "\r" << std::string(70, ' ') << "\r" << std::flush;
+}
+
 namespace {
 // function-local static: registration runs during static initialisation of other files
 std::map<std::string, CommandAdder>& registry() {

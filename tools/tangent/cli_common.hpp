@@ -18,6 +18,21 @@ CLI::Validator finiteRange(double lo, double hi);
 // true when stderr is a terminal (progress bars redraw one line there, print lines otherwise)
 bool stderrIsTty();
 
+// Progress of a long command on stderr, "[3/12] what": one redrawn line on a terminal (cleared
+// when done), a line per step in logs.
+class Progress {
+ public:
+  explicit Progress(int total);
+  ~Progress();
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  void step(int done, const std::string& what) const;  // `done` steps finished, this one starting
+
+ private:
+  int total_;
+  bool tty_;
+};
+
 // A subcommand group adds itself to the app. Use from a command file:
 //   static const bool registered = tangent::tools::registerCommand("scene", addSceneCommand);
 // Commands are added in name order so --help is stable.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 
 #include <unistd.h>
 
@@ -178,14 +179,13 @@ int main(int argc, char** argv) {
     }
     if (spheres_out.empty()) fail("give -o FILE (or --check COVER)");
     fit_options.links = spheres_links;
-    const bool tty = isatty(2);
-    fit_options.progress = [tty](int done, int total, const std::string& link) {
-      // a live line on a terminal, one line per link in logs
-      std::cerr << (tty ? "\r" : "") << "[" << done + 1 << "/" << total << "] fitted " << link
-                << (tty ? "          " : "\n") << std::flush;
+    std::optional<tangent::tools::Progress> progress;  // the link count is known once fitting starts
+    fit_options.progress = [&progress](int done, int total, const std::string& link) {
+      if (!progress) progress.emplace(total);
+      progress->step(done, "fitted " + link);
     };
     auto fit = tangent::constraints::fitRobot(model, fit_options);
-    if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
+    progress.reset();
     if (!fit) fail(fit.errors().front().str());
     for (const auto& w : fit->warnings) std::cerr << "warning: " << w << '\n';
     tangent::tools::printCoverTable(fit->stats, fit_options.tolerance_m, std::cout);

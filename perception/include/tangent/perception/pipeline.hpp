@@ -58,6 +58,9 @@ struct PipelineOptions {
   double clearance_m = 0.02;           // the constraint set's top-level margin
   std::optional<constraints::Workspace> workspace;
   std::string source_scene;            // written under source.scene
+  // threads for the views, the objects' cleaning and their boxes (0: one per core); each thread
+  // computes whole views or objects, so the result is the same for every count
+  int threads = 0;
 };
 
 // One view lifted into the base frame, split by instance id.
