@@ -27,6 +27,10 @@ set_tests_properties(cli.scene_small PROPERTIES PASS_REGULAR_EXPRESSION
   "box +2 +obstacle .*down to table.*2 views, 3 boxes.*wrote .*small.yaml.*wrote report .*2 overlays")
 add_test(NAME cli.scene_small_validates COMMAND ${TANGENT_BIN} validate ${SCENE_WORK}/small.yaml)
 set_tests_properties(cli.scene_small_validates PROPERTIES DEPENDS cli.scene_small PASS_REGULAR_EXPRESSION "^ok")
+# one thread or several: the same constraint set to the byte (apart from the creation time)
+add_test(NAME cli.scene_threads_same_result COMMAND sh -c
+  "mkdir -p '${SCENE_WORK}' && '${TANGENT_BIN}' scene '${SCENE_SMALL}' -q --threads 1 -o '${SCENE_WORK}/t1.yaml' && '${TANGENT_BIN}' scene '${SCENE_SMALL}' -q --threads 3 -o '${SCENE_WORK}/t3.yaml' && grep -v '^created:' '${SCENE_WORK}/t1.yaml' > '${SCENE_WORK}/t1.txt' && grep -v '^created:' '${SCENE_WORK}/t3.yaml' > '${SCENE_WORK}/t3.txt' && cmp '${SCENE_WORK}/t1.txt' '${SCENE_WORK}/t3.txt' && echo same")
+set_tests_properties(cli.scene_threads_same_result PROPERTIES PASS_REGULAR_EXPRESSION "^same\n$")
 add_test(NAME cli.scene_help COMMAND ${TANGENT_BIN} scene --help)
 set_tests_properties(cli.scene_help PROPERTIES PASS_REGULAR_EXPRESSION "Usage: tangent scene.*--report")
 # each case: copy the scene, break one thing, expect a one-line error naming the file and no output

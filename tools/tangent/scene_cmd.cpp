@@ -190,6 +190,11 @@ void addSceneCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--workspace", args->workspace, "workspace box as xmin,ymin,zmin,xmax,ymax,zmax (m)");
   cmd->add_option("--table", args->table, "table plane nx,ny,nz,offset instead of detecting it");
+  cmd->add_option("--threads", args->options.threads,
+                  "worker threads (0: one per core); the result is the same for any count, so a robot computer can keep "
+                  "cores free for its control loop")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "print only warnings and errors");
   cmd->callback([args] { runScene(*args); });
 }
