@@ -24,12 +24,14 @@ endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(cmake/TangentLibrary.cmake)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TinyXML REQUIRED)  # cmake/FindTinyXML.cmake: the SRDF reader's XML parser
 
 # Warnings live on an interface target that only our own targets link, so consumers of the
 # installed package do not inherit them.
@@ -38,7 +40,6 @@ target_compile_options(tangent_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 if(TANGENT_WERROR)
   target_compile_options(tangent_warnings INTERFACE -Werror)
 endif()
-install(TARGETS tangent_warnings EXPORT tangentTargets)
 
 if(TANGENT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -62,11 +63,12 @@ if(TANGENT_BUILD_TESTS OR TANGENT_BUILD_BENCHMARKS OR TANGENT_BUILD_FUZZERS)
   add_subdirectory(tests)
 endif()
 
-# exported package: find_package(tangent) gives tangent::constraints, tangent::calib, tangent::perception
-install(EXPORT tangentTargets NAMESPACE tangent:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangent)
+# exported package: find_package(tangent [COMPONENTS ...]) gives tangent::core, tangent::constraints,
+# tangent::robot_tools, tangent::calib and tangent::perception, one export set each (TangentLibrary.cmake)
 configure_package_config_file(cmake/tangentConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/tangentConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangent)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tangentConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tangentConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tangentConfigVersion.cmake
+  cmake/FindTinyXML.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tangent)

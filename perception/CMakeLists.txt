@@ -8,9 +8,12 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 # palette PNG masks are read with libpng: cv::imread would turn their indices (= ids) into colours
 find_package(PNG REQUIRED)
 
-# every perception/src/*.cpp belongs to the library
-file(GLOB PERCEPTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# every perception/src/*.cpp and src/detail/*.cpp belongs to the library; src/detail/ headers are
+# internal (never installed), shared only with the renderer in tools/render
+file(GLOB PERCEPTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/detail/*.cpp)
 tangent_add_library(perception
   SOURCES ${PERCEPTION_SOURCES}
   PUBLIC tangent_constraints tangent_calib
   PRIVATE yaml-cpp opencv_core opencv_imgcodecs opencv_imgproc PNG::PNG)
+target_include_directories(tangent_perception PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -14,10 +14,16 @@ if(TANGENT_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${T_LABELS}")
   endfunction()
 
+  tangent_add_test(core_tests
+    SOURCES
+      core/diagnostic_test.cpp
+      core/yaml_reader_test.cpp
+      core/yaml_writer_test.cpp
+      core/parallel_for_test.cpp
+    LIBS tangent::core)
+
   tangent_add_test(constraints_tests
     SOURCES
-      constraints/yaml_reader_test.cpp
-      constraints/yaml_writer_test.cpp
       constraints/constraint_set_test.cpp
       constraints/sphere_cover_test.cpp
       constraints/robot_config_test.cpp
@@ -29,12 +35,14 @@ if(TANGENT_BUILD_TESTS)
       constraints/atacom_test.cpp
       constraints/rows_test.cpp
       constraints/atacom_filter_test.cpp
+      constraints/filter_config_test.cpp
       constraints/cartesian_policy_test.cpp
       constraints/policy_runner_test.cpp
       constraints/srdf_test.cpp
-    LIBS tangent::constraints urdfdom::urdfdom_model orocos-kdl)
+    LIBS tangent::constraints tangent::robot_tools urdfdom::urdfdom_model orocos-kdl)
 
-  # its own binary: it replaces the global operator new
+  # its own binary: it defines malloc & co. to count every heap allocation (or, under a sanitizer,
+  # installs the sanitizer's allocation hook)
   tangent_add_test(constraints_alloc_tests
     SOURCES constraints/kinematics_alloc_test.cpp
     LIBS tangent::constraints)
@@ -43,7 +51,7 @@ if(TANGENT_BUILD_TESTS)
   tangent_add_test(heavy_tests
     SOURCES golden/sphere_cover_golden_test.cpp constraints/sphere_fitter_heavy_test.cpp
       constraints/invariance_heavy_test.cpp constraints/semantics_heavy_test.cpp
-    LIBS tangent::constraints
+    LIBS tangent::constraints tangent::robot_tools
     LABELS heavy)
 
   # areas with their own fragments (included, so paths and helpers stay those of this file)
@@ -54,6 +62,10 @@ if(TANGENT_BUILD_TESTS)
   tangent_add_test(tools_tests
     SOURCES tools/validate_test.cpp
     LIBS tangent_cli)
+
+  # the suite's own rules: a test file per source file, no unseeded randomness
+  add_test(NAME lint.tests COMMAND bash ${PROJECT_SOURCE_DIR}/tools/lint_tests.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lint.tests PROPERTIES PASS_REGULAR_EXPRESSION "lint: ok")
 
   # the command line itself, as a user calls it
   set(TANGENT_BIN $<TARGET_FILE:tangent>)
@@ -171,6 +183,18 @@ if(TANGENT_BUILD_TESTS)
       "'${TANGENT_BIN}' filter replay ${FR3_REPLAY_SH} --actions '${CMAKE_CURRENT_SOURCE_DIR}/tools/testdata/bad_${name}.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.out' 2>&1; test $? -eq 1 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.out'")
     set_tests_properties(cli.replay_bad_${name} PROPERTIES PASS_REGULAR_EXPRESSION "tangent: error: .*bad_${name}.csv:${line}:0: .*${reason}")
   endforeach()
+  # the replay CSV: the original columns in place, then the step's scaling and collapse report
+  # (scale, its two factors, touching rows, sigma_max(B_q), sigma_min of the touching rows' H)
+  set(REPLAY_CSV_HEADER "t,q_0,q_1,q_2,q_3,q_4,q_5,q_6,a_0,a_1,a_2,a_3,a_4,a_5,a_6,dq_0,dq_1,dq_2,dq_3,dq_4,dq_5,dq_6,k_max,status,scale,saturation_scale,guard_scale,touching,bq_sigma_max,touching_sigma_min")
+  add_test(NAME cli.filter_replay_csv COMMAND sh -c
+    "'${TANGENT_BIN}' filter replay ${FR3_REPLAY_SH} --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/filter_replay_csv.csv' > /dev/null && head -1 '${CMAKE_CURRENT_BINARY_DIR}/filter_replay_csv.csv' && grep -m1 ',scaled,0[.]' '${CMAKE_CURRENT_BINARY_DIR}/filter_replay_csv.csv'")
+  # a scaled step reports a scale below 1 with the factor that caused it; sigma columns are numbers or inf
+  set_tests_properties(cli.filter_replay_csv PROPERTIES PASS_REGULAR_EXPRESSION
+    "^${REPLAY_CSV_HEADER}\n[-0-9.e,]+,scaled,0[.][0-9]+,(1|0[.][0-9]+),(1|0[.][0-9]+),[0-9]+,[0-9.e-]+,([0-9.e-]+|inf)\n$")
+  add_test(NAME cli.filter_replay_csv_unsafe COMMAND sh -c
+    "'${TANGENT_BIN}' filter replay ${FR3_REPLAY_SH} --unsafe --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/filter_replay_csv_unsafe.csv' > /dev/null && head -1 '${CMAKE_CURRENT_BINARY_DIR}/filter_replay_csv_unsafe.csv' && grep -c ',ok,1,1,1,' '${CMAKE_CURRENT_BINARY_DIR}/filter_replay_csv_unsafe.csv'")
+  # unfiltered: nothing was scaled on any of the 357 steps
+  set_tests_properties(cli.filter_replay_csv_unsafe PROPERTIES PASS_REGULAR_EXPRESSION "^${REPLAY_CSV_HEADER}\n357\n$")
   add_test(NAME cli.validate_filter_presets COMMAND ${TANGENT_BIN} validate ${PROJECT_SOURCE_DIR}/data/filters/pick_fr3.yaml
     ${PROJECT_SOURCE_DIR}/data/filters/air_hockey_iiwa14.yaml ${PROJECT_SOURCE_DIR}/data/replay/fr3_tabletop.yaml
     ${PROJECT_SOURCE_DIR}/data/replay/air_hockey.yaml)

@@ -10,7 +10,7 @@ file(GLOB TANGENT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tang
 list(REMOVE_ITEM TANGENT_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/tangent/main.cpp)
 add_library(tangent_cli OBJECT ${TANGENT_CLI_SOURCES})
 target_include_directories(tangent_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tangent)
-target_link_libraries(tangent_cli PUBLIC tangent_perception tangent_constraints tangent_calib CLI11::CLI11
+target_link_libraries(tangent_cli PUBLIC tangent_perception tangent_constraints tangent_robot_tools tangent_calib CLI11::CLI11
   PRIVATE assimp::assimp tangent_warnings)
 target_link_libraries(tangent_cli PUBLIC tangent_render)
 

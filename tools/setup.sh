@@ -1,18 +1,21 @@
 #!/usr/bin/env bash
 # Set up a Debian 12 machine for Tangent and build it. Idempotent; run as root (or with sudo).
-#   bash tools/setup.sh [--no-build] [--build-dir DIR]
+#   bash tools/setup.sh [--no-build] [--build-dir DIR] [--target TARGET]...
 # Installs every Debian package the build, the tests, the sanitizer run and the fuzzers need,
-# then configures and builds into build/ (warnings are errors, as in CI).
+# then configures and builds into build/ (warnings are errors, as in CI): everything, or only the
+# given targets (`--target tangent`: the command-line program, without the test suite).
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="$here/build"
 do_build=1
+targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) do_build=0 ;;
     --build-dir) build_dir=$2; shift ;;
-    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    --target) targets+=(--target "$2"); shift ;;
+    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -50,5 +53,5 @@ if [ "$do_build" -eq 1 ]; then
   jobs=$(nproc 2>/dev/null || echo 2)
   cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DTANGENT_WERROR="${TANGENT_WERROR:-ON}" -DTANGENT_BUILD_TESTS=ON
-  cmake --build "$build_dir" -j "$jobs"
+  cmake --build "$build_dir" -j "$jobs" ${targets[@]+"${targets[@]}"}
 fi

@@ -6,6 +6,7 @@
 
 #include "detail/aruco_util.hpp"
 #include "detail/yaml_util.hpp"
+#include "tangent/core/yaml_writer.hpp"
 
 namespace tangent::calib {
 
@@ -41,51 +42,60 @@ bool BoardSpec::poseUnambiguous() const {
 
 // ---- spec file
 
-std::variant<BoardSpec, FileError> parseBoardSpec(const std::string& text, const std::string& filename) {
-  using namespace detail;
-  return parseWith<BoardSpec>(text, filename, [&](const YAML::Node& root) {
-    checkHeader(root, "tangent/board");
-    BoardSpec s;
-    const YAML::Node type = need(root, "type");
-    const std::string t = scalar(type, "type");
-    if (t == "charuco")
-      s.type = BoardType::kCharuco;
-    else if (t == "chessboard")
-      s.type = BoardType::kChessboard;
+Result<BoardSpec> parseBoardSpec(const std::string& text, const std::string& filename) {
+  using detail::YamlNode;
+  Diagnostics errors;
+  detail::YamlReader r(filename, &errors);
+  const auto root = r.parse(text);
+  if (!root) return errors;
+  r.header(*root, "tangent/board", 1);
+  BoardSpec s;
+  const YamlNode type = r.required(*root, "type");
+  bool type_known = false;
+  if (const auto t = r.string(type)) {
+    type_known = *t == "charuco" || *t == "chessboard";
+    if (type_known)
+      s.type = *t == "charuco" ? BoardType::kCharuco : BoardType::kChessboard;
     else
-      fail(type, "type", "unknown board type '" + t + "' (expected charuco or chessboard)");
-    const YAML::Node squares = need(root, "squares");
-    if (!squares.IsSequence() || squares.size() != 2) fail(squares, "squares", "expected [squares_x, squares_y]");
-    s.squares_x = positiveInt(squares[0], "squares[0]");
-    s.squares_y = positiveInt(squares[1], "squares[1]");
-    s.square_size_m = number(need(root, "square_size"), "square_size");
-    if (s.type == BoardType::kCharuco) {
-      s.marker_size_m = number(need(root, "marker_size"), "marker_size");
-      s.dictionary = scalar(need(root, "dictionary"), "dictionary");
+      r.error(type, "unknown board type '" + *t + "' (expected charuco or chessboard)");
+  }
+  const YamlNode squares = r.required(*root, "squares");
+  if (squares.node.IsDefined()) {
+    if (!squares.node.IsSequence() || squares.node.size() != 2) {
+      r.error(squares, "expected [squares_x, squares_y]");
+    } else {
+      const auto xy = r.items(squares);
+      if (const auto x = detail::positiveInt(r, xy[0])) s.squares_x = *x;
+      if (const auto y = detail::positiveInt(r, xy[1])) s.squares_y = *y;
     }
-    if (const std::string why = s.check(); !why.empty()) {
-      const char* key = why.rfind("square_size", 0) == 0   ? "square_size"
-                        : why.rfind("marker_size", 0) == 0 ? "marker_size"
-                        : why.rfind("squares", 0) == 0     ? "squares"
-                                                           : "dictionary";
-      fail(root[key].IsDefined() ? root[key] : root, key, why);
-    }
-    return s;
-  });
+  }
+  if (const auto v = r.number(r.required(*root, "square_size"))) s.square_size_m = *v;
+  if (type_known && s.type == BoardType::kCharuco) {  // the marker keys only mean something then
+    if (const auto v = r.number(r.required(*root, "marker_size"))) s.marker_size_m = *v;
+    if (const auto v = r.string(r.required(*root, "dictionary"))) s.dictionary = *v;
+  }
+  if (!errors.empty()) return errors;
+  // the consistency of the values, reported at the key the problem is about
+  if (const std::string why = s.check(); !why.empty()) {
+    const char* key = why.rfind("square_size", 0) == 0   ? "square_size"
+                      : why.rfind("marker_size", 0) == 0 ? "marker_size"
+                      : why.rfind("squares", 0) == 0     ? "squares"
+                                                         : "dictionary";
+    const YamlNode at = r.optional(*root, key);
+    r.error(at.node.IsDefined() ? at : YamlNode{root->node, key, root->parent_mark}, why);
+    return errors;
+  }
+  return s;
 }
 
-std::variant<BoardSpec, FileError> readBoardSpec(const std::string& path) {
-  auto text = detail::readFile(path);
-  if (auto* e = std::get_if<FileError>(&text)) return *e;
-  return parseBoardSpec(std::get<std::string>(text), path);
-}
+Result<BoardSpec> readBoardSpec(const std::string& path) { return tangent::detail::parseFile(path, parseBoardSpec); }
 
 std::string writeBoardSpec(const BoardSpec& s, const std::string& print_note) {
   std::string out = "format: tangent/board\nversion: 1\ntype: " + std::string(toString(s.type)) + "\n";
   out += "squares: [" + std::to_string(s.squares_x) + ", " + std::to_string(s.squares_y) + "]   # columns (x), rows (y)\n";
-  out += "square_size: " + detail::num(s.square_size_m) + "   # m, edge of one chessboard square\n";
+  out += "square_size: " + tangent::detail::yamlNumber(s.square_size_m) + "   # m, edge of one chessboard square\n";
   if (s.type == BoardType::kCharuco) {
-    out += "marker_size: " + detail::num(s.marker_size_m) + "   # m, edge of one ArUco marker\n";
+    out += "marker_size: " + tangent::detail::yamlNumber(s.marker_size_m) + "   # m, edge of one ArUco marker\n";
     out += "dictionary: " + s.dictionary + "\n";
   }
   out += "# inner corners: " + std::to_string(s.cornersX()) + " x " + std::to_string(s.cornersY()) +

@@ -1,46 +1,44 @@
 #include "tangent/calib/camera_io.hpp"
 
-#include "detail/yaml_util.hpp"
-
 #include <yaml-cpp/yaml.h>
 
-#include <cerrno>
-#include <charconv>
-#include <cmath>
-#include <cstring>
-#include <fstream>
+#include <algorithm>
+#include <optional>
 #include <sstream>
 #include <vector>
 
-namespace tangent::calib {
+#include "detail/yaml_util.hpp"
+#include "tangent/core/yaml_writer.hpp"
 
-std::string FileError::str() const {
-  std::string out = (file.empty() ? std::string("<input>") : file) + ":" + std::to_string(line) +
-                    ":" + std::to_string(column) + ": ";
-  if (!key.empty()) out += key + ": ";
-  return out + message;
-}
+namespace tangent::calib {
 
 namespace {
 
-// the reading helpers shared with the board and poses readers (detail/yaml_util.hpp)
-using detail::fail;
-using detail::Failure;
-using detail::need;
-using detail::number;
-using detail::numbers;
 using detail::positiveInt;
+using detail::YamlNode;
+using detail::YamlReader;
 
-// {rows, cols, data} as written by OpenCV (with !!opencv-matrix) and by ROS
-std::vector<double> matrixData(const YAML::Node& n, const std::string& key, int* rows, int* cols) {
-  if (!n.IsMap()) fail(n, key, "expected a map with rows, cols, data");
-  *rows = positiveInt(need(n, "rows"), key + ".rows");
-  *cols = positiveInt(need(n, "cols"), key + ".cols");
-  std::vector<double> data = numbers(need(n, "data"), key + ".data");
-  if (data.size() != static_cast<std::size_t>(*rows) * static_cast<std::size_t>(*cols))
-    fail(n["data"], key + ".data",
-         "has " + std::to_string(data.size()) + " numbers, rows x cols = " +
-             std::to_string(*rows * *cols));
+// {rows, cols, data} as written by OpenCV (with !!opencv-matrix) and by ROS; nullopt after
+// reporting the problem
+std::optional<std::vector<double>> matrixData(YamlReader& r, const YamlNode& n, int* rows, int* cols) {
+  if (!n.node.IsDefined()) return std::nullopt;  // missing: reported by required()
+  if (!n.node.IsMap()) {
+    r.error(n, "expected a map with rows, cols, data");
+    return std::nullopt;
+  }
+  r.expectMap(n);  // duplicate keys
+  const auto nr = positiveInt(r, r.required(n, "rows"));
+  const auto nc = positiveInt(r, r.required(n, "cols"));
+  const YamlNode data_node = r.required(n, "data");
+  auto data = r.numbers(data_node, 0);
+  if (!nr || !nc || !data) return std::nullopt;
+  *rows = *nr;
+  *cols = *nc;
+  if (data->size() != static_cast<std::size_t>(*nr) * static_cast<std::size_t>(*nc)) {
+    r.error(data_node, "has " + std::to_string(data->size()) + " numbers, rows x cols = " +
+                           std::to_string(static_cast<long long>(*nr) * *nc));
+    return std::nullopt;
+  }
   return data;
 }
 
@@ -52,119 +50,124 @@ Eigen::Matrix3d matrixK(const std::vector<double>& v) {
 
 // OpenCV orders coefficients k1 k2 p1 p2 [k3 [k4 k5 k6 [s1..s4 [tx ty]]]]; we model the first
 // five and accept longer vectors only when the extra terms are zero.
-void setDistortion(CameraModel* cam, const std::vector<double>& d, const YAML::Node& at,
-                   const std::string& key) {
-  if (d.empty()) return;
-  if (d.size() != 4 && d.size() != 5 && d.size() != 8 && d.size() != 12 && d.size() != 14)
-    fail(at, key, "expected 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(d.size()));
+void setDistortion(YamlReader& r, CameraModel* cam, const std::vector<double>& d, const YamlNode& at) {
+  if (d.size() != 4 && d.size() != 5 && d.size() != 8 && d.size() != 12 && d.size() != 14) {
+    r.error(at, "expected 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(d.size()));
+    return;
+  }
   for (std::size_t i = 5; i < d.size(); ++i)
-    if (d[i] != 0)
-      fail(at, key, "only plumb_bob (k1, k2, p1, p2, k3) is supported; coefficient " +
-                        std::to_string(i) + " is non-zero");
+    if (d[i] != 0) {
+      r.error(at, "only plumb_bob (k1, k2, p1, p2, k3) is supported; coefficient " + std::to_string(i) +
+                      " is non-zero");
+      return;
+    }
   cam->distortion_model = DistortionModel::kPlumbBob;
   cam->distortion = {};
   for (std::size_t i = 0; i < std::min<std::size_t>(5, d.size()); ++i) cam->distortion[i] = d[i];
 }
 
 // cv::fisheye's k1, k2, k3, k4: exactly four
-void setFisheye(CameraModel* cam, const std::vector<double>& d, const YAML::Node& at, const std::string& key) {
-  if (d.size() != 4)
-    fail(at, key, "the fisheye (equidistant) model has 4 coefficients k1, k2, k3, k4, got " + std::to_string(d.size()));
+void setFisheye(YamlReader& r, CameraModel* cam, const std::vector<double>& d, const YamlNode& at) {
+  if (d.size() != 4) {
+    r.error(at, "the fisheye (equidistant) model has 4 coefficients k1, k2, k3, k4, got " + std::to_string(d.size()));
+    return;
+  }
   cam->distortion_model = DistortionModel::kFisheye;
   cam->distortion = {d[0], d[1], d[2], d[3], 0.0};
 }
 
 bool isFisheyeName(const std::string& m) { return m == "fisheye" || m == "equidistant"; }
 
-void checkCamera(const CameraModel& cam, const YAML::Node& root) {
-  const std::string why = cam.check();
-  if (!why.empty()) fail(root, "", why);
+// the whole camera, once every key has been read without a problem
+void checkCamera(YamlReader& r, const CameraModel& cam, const YamlNode& root) {
+  if (r.errorCount() != 0) return;
+  if (const std::string why = cam.check(); !why.empty()) r.error(root, why);
 }
 
-CameraModel readTangent(const YAML::Node& root) {
-  const YAML::Node version = need(root, "version");
-  if (number(version, "version") != 1) fail(version, "version", "unsupported version (reads 1)");
+// format: tangent/camera (the header has been checked)
+CameraModel readTangent(YamlReader& r, const YamlNode& root) {
   CameraModel cam;
-  if (root["name"].IsDefined() && root["name"].IsScalar()) cam.name = root["name"].Scalar();
-  cam.width = positiveInt(need(root, "width"), "width");
-  cam.height = positiveInt(need(root, "height"), "height");
-  const YAML::Node k = need(root, "K");
-  const auto kv = numbers(k, "K");
-  if (kv.size() != 9) fail(k, "K", "expected 9 numbers (row-major 3x3), got " + std::to_string(kv.size()));
-  cam.K = matrixK(kv);
-  if (const YAML::Node d = root["distortion"]; d.IsDefined() && !d.IsNull()) {
-    if (!d.IsMap()) fail(d, "distortion", "expected {model: plumb_bob|fisheye, coeffs: [...]}");
-    const YAML::Node model = need(d, "model");
-    const std::string m = model.IsScalar() ? model.Scalar() : "";
-    if (m == "none") {
-    } else if (m == "plumb_bob") {
-      setDistortion(&cam, numbers(need(d, "coeffs"), "distortion.coeffs"), d["coeffs"],
-                    "distortion.coeffs");
-    } else if (isFisheyeName(m)) {
-      setFisheye(&cam, numbers(need(d, "coeffs"), "distortion.coeffs"), d["coeffs"], "distortion.coeffs");
+  if (const YamlNode name = r.optional(root, "name"); name.present())
+    if (const auto v = r.string(name)) cam.name = *v;
+  if (const auto v = positiveInt(r, r.required(root, "width"))) cam.width = *v;
+  if (const auto v = positiveInt(r, r.required(root, "height"))) cam.height = *v;
+  if (const auto k = r.numbers(r.required(root, "K"), 9)) cam.K = matrixK(*k);
+  if (const YamlNode d = r.optional(root, "distortion"); d.present()) {
+    if (!d.node.IsMap()) {
+      r.error(d, "expected {model: plumb_bob|fisheye, coeffs: [...]}");
     } else {
-      fail(model, "distortion.model", "unknown model '" + m + "' (expected plumb_bob, fisheye or none)");
+      r.expectMap(d);  // duplicate keys
+      const YamlNode model = r.required(d, "model");
+      if (const auto m = r.string(model)) {
+        if (*m == "none") {
+        } else if (*m == "plumb_bob" || isFisheyeName(*m)) {
+          const YamlNode coeffs = r.required(d, "coeffs");
+          if (const auto c = r.numbers(coeffs, 0)) {
+            if (*m == "plumb_bob")
+              setDistortion(r, &cam, *c, coeffs);
+            else
+              setFisheye(r, &cam, *c, coeffs);
+          }
+        } else {
+          r.error(model, "unknown model '" + *m + "' (expected plumb_bob, fisheye or none)");
+        }
+      }
     }
   }
-  if (const YAML::Node t = root["T_base_camera"]; t.IsDefined()) {
-    if (!t.IsSequence() || t.size() != 4) fail(t, "T_base_camera", "expected 4 rows of 4 numbers");
-    Eigen::Matrix4d T;
-    for (int r = 0; r < 4; ++r) {
-      const auto row = numbers(t[r], "T_base_camera[" + std::to_string(r) + "]");
-      if (row.size() != 4) fail(t[r], "T_base_camera", "expected 4 rows of 4 numbers");
-      for (int c = 0; c < 4; ++c) T(r, c) = row[c];
-    }
-    const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 ||
-        std::abs(R.determinant() - 1) > 1e-6)
-      fail(t, "T_base_camera", "rotation block is not a rotation (orthonormal, det +1)");
-    if (T.row(3) != Eigen::RowVector4d(0, 0, 0, 1))
-      fail(t, "T_base_camera", "last row must be [0, 0, 0, 1]");
-    cam.T_base_camera.matrix() = T;
-  }
-  checkCamera(cam, root);
+  if (const YamlNode t = r.optional(root, "T_base_camera"); t.node.IsDefined())
+    if (const auto T = r.transform(t)) cam.T_base_camera = *T;
+  checkCamera(r, cam, root);
   return cam;
 }
 
-CameraModel readOpenCvOrRos(const YAML::Node& root, bool ros) {
+// OpenCV FileStorage (ros == false) or ROS camera_info (ros == true)
+CameraModel readOpenCvOrRos(YamlReader& r, const YamlNode& root, bool ros) {
   CameraModel cam;
-  cam.width = positiveInt(need(root, "image_width"), "image_width");
-  cam.height = positiveInt(need(root, "image_height"), "image_height");
-  if (ros && root["camera_name"].IsDefined() && root["camera_name"].IsScalar())
-    cam.name = root["camera_name"].Scalar();
+  if (const auto v = positiveInt(r, r.required(root, "image_width"))) cam.width = *v;
+  if (const auto v = positiveInt(r, r.required(root, "image_height"))) cam.height = *v;
+  // written by other tools: a name that is not a string is not worth refusing the file for
+  if (const YamlNode name = r.optional(root, "camera_name"); ros && name.node.IsDefined() && name.node.IsScalar())
+    cam.name = name.node.Scalar();
   int rows = 0, cols = 0;
-  const YAML::Node k = need(root, "camera_matrix");
-  const auto kv = matrixData(k, "camera_matrix", &rows, &cols);
-  if (rows != 3 || cols != 3) fail(k, "camera_matrix", "must be 3x3");
-  cam.K = matrixK(kv);
+  const YamlNode k = r.required(root, "camera_matrix");
+  if (const auto kv = matrixData(r, k, &rows, &cols)) {
+    if (rows != 3 || cols != 3)
+      r.error(k, "must be 3x3");
+    else
+      cam.K = matrixK(*kv);
+  }
   // ROS names the model; OpenCV's calibration sample writes fisheye_model: 1 beside a 4x1 vector
   bool fisheye = false;
+  bool model_known = true;
   if (ros) {
-    const YAML::Node model = root["distortion_model"];
-    const std::string m = model.IsDefined() && model.IsScalar() ? model.Scalar() : "plumb_bob";
-    fisheye = isFisheyeName(m);
-    if (!fisheye && m != "plumb_bob" && m != "rational_polynomial")
-      fail(model, "distortion_model",
-           "unsupported distortion model '" + m +
-               "' (plumb_bob, rational_polynomial with zero extra terms, or equidistant)");
-  } else if (const YAML::Node f = root["fisheye_model"]; f.IsDefined()) {
-    fisheye = number(f, "fisheye_model") != 0;
+    std::string m = "plumb_bob";
+    if (const YamlNode model = r.optional(root, "distortion_model"); model.node.IsDefined()) {
+      const auto v = r.string(model);
+      model_known = v.has_value();
+      if (v) m = *v;
+      fisheye = isFisheyeName(m);
+      if (v && !fisheye && m != "plumb_bob" && m != "rational_polynomial") {
+        r.error(model, "unsupported distortion model '" + m +
+                           "' (plumb_bob, rational_polynomial with zero extra terms, or equidistant)");
+        model_known = false;
+      }
+    }
+  } else if (const YamlNode f = r.optional(root, "fisheye_model"); f.node.IsDefined()) {
+    const auto v = r.number(f);
+    model_known = v.has_value();
+    fisheye = v && *v != 0;
   }
-  if (const YAML::Node d = root["distortion_coefficients"]; d.IsDefined()) {
-    const std::vector<double> coeffs = matrixData(d, "distortion_coefficients", &rows, &cols);
-    if (fisheye)
-      setFisheye(&cam, coeffs, d, "distortion_coefficients");
-    else
-      setDistortion(&cam, coeffs, d, "distortion_coefficients");
+  if (const YamlNode d = r.optional(root, "distortion_coefficients"); d.node.IsDefined()) {
+    const auto coeffs = matrixData(r, d, &rows, &cols);
+    if (coeffs && model_known) {
+      if (fisheye)
+        setFisheye(r, &cam, *coeffs, d);
+      else
+        setDistortion(r, &cam, *coeffs, d);
+    }
   }
-  checkCamera(cam, root);
+  checkCamera(r, cam, root);
   return cam;
-}
-
-std::string num(double v) {
-  std::array<char, 64> buf{};
-  auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v == 0 ? 0.0 : v);
-  return std::string(buf.data(), ec == std::errc() ? ptr : buf.data());
 }
 
 // names are user text: let yaml-cpp quote and escape them
@@ -174,62 +177,34 @@ std::string quoted(const std::string& text) {
   return e.c_str();
 }
 
-std::string list(const double* v, std::size_t n) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < n; ++i) out += (i ? ", " : "") + num(v[i]);
-  return out + "]";
-}
+std::string list(const double* v, std::size_t n) { return tangent::detail::yamlList(std::vector<double>(v, v + n)); }
 
 }  // namespace
 
-CameraResult parseIntrinsics(const std::string& text_in, const std::string& filename) {
+Result<CameraModel> parseIntrinsics(const std::string& text_in, const std::string& filename) {
   std::string text = text_in;
   // OpenCV writes "%YAML:1.0", which is not valid YAML 1.x; blank it out but keep line numbers.
   if (text.rfind("%YAML:", 0) == 0) text[0] = '#';
-  try {
-    if (text.find('\0') != std::string::npos) return FileError{filename, 0, 0, "", "binary data, not YAML"};
-    int depth = 0;
-    for (char c : text) {
-      if (c == '[' || c == '{') {
-        if (++depth > 64) return FileError{filename, 0, 0, "", "nesting deeper than 64 levels"};
-      } else if ((c == ']' || c == '}') && depth > 0) {
-        --depth;
-      }
-    }
-    const YAML::Node root = YAML::Load(text);
-    if (!root.IsMap()) return FileError{filename, 1, 1, "", "expected a map of camera parameters"};
-    if (root["format"].IsDefined()) {
-      const YAML::Node f = root["format"];
-      if (!f.IsScalar() || f.Scalar() != "tangent/camera")
-        fail(f, "format", "unknown format (expected 'tangent/camera')");
-      return readTangent(root);
-    }
-    if (!root["camera_matrix"].IsDefined())
-      fail(root, "camera_matrix",
-           "missing required key (not a tangent/camera, OpenCV or ROS camera_info file)");
-    const bool opencv = root["camera_matrix"].Tag() == "tag:yaml.org,2002:opencv-matrix" ||
-                        root["camera_matrix"]["dt"].IsDefined();
-    return readOpenCvOrRos(root, !opencv);
-  } catch (const Failure& f) {
-    const bool known = f.mark.line >= 0;
-    return FileError{filename, known ? f.mark.line + 1 : 0, known ? f.mark.column + 1 : 0, f.key,
-                     f.message};
-  } catch (const YAML::Exception& e) {
-    const bool known = e.mark.line >= 0;
-    return FileError{filename, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "",
-                     "YAML syntax error: " + e.msg};
-  } catch (const std::exception& e) {
-    return FileError{filename, 0, 0, "", std::string("cannot read: ") + e.what()};
+  Diagnostics errors;
+  YamlReader r(filename, &errors);
+  const auto root = r.parse(text);
+  if (!root) return errors;
+  CameraModel cam;
+  if (r.optional(*root, "format").node.IsDefined()) {  // ours: the one format/version check of the core
+    r.header(*root, "tangent/camera", 1);
+    cam = readTangent(r, *root);
+  } else if (const YamlNode k = r.optional(*root, "camera_matrix"); !k.node.IsDefined()) {
+    r.error(k, "missing required key (not a tangent/camera, OpenCV or ROS camera_info file)");
+  } else {
+    const bool opencv = k.node.Tag() == "tag:yaml.org,2002:opencv-matrix" ||
+                        (k.node.IsMap() && k.node["dt"].IsDefined());
+    cam = readOpenCvOrRos(r, *root, !opencv);
   }
+  if (!errors.empty()) return errors;
+  return cam;
 }
 
-CameraResult readIntrinsics(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return FileError{path, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseIntrinsics(ss.str(), path);
-}
+Result<CameraModel> readIntrinsics(const std::string& path) { return tangent::detail::parseFile(path, parseIntrinsics); }
 
 std::string writeIntrinsics(const CameraModel& cam, IntrinsicsFormat format) {
   std::ostringstream out;
@@ -250,10 +225,7 @@ std::string writeIntrinsics(const CameraModel& cam, IntrinsicsFormat format) {
       out << "distortion: {model: " << toString(cam.distortion_model);
       if (n_coeffs > 0) out << ", coeffs: " << list(d, n_coeffs);
       out << "}\n";
-      Eigen::Matrix<double, 4, 4, Eigen::RowMajor> T = cam.T_base_camera.matrix();
-      out << "T_base_camera: [";
-      for (int r = 0; r < 4; ++r) out << (r ? ", " : "") << list(T.data() + 4 * r, 4);
-      out << "]\n";
+      out << "T_base_camera: " << tangent::detail::yamlMatrix(cam.T_base_camera.matrix()) << "\n";
       break;
     }
     case IntrinsicsFormat::kOpenCv:

@@ -1,32 +1,17 @@
 #include "tangent/calib/extrinsics.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/SVD>
 
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "tangent/calib/intrinsics.hpp"
+#include "tangent/calib/pose_math.hpp"
 
 namespace tangent::calib {
 
 namespace {
-
-Eigen::Isometry3d averagePose(const std::vector<Eigen::Isometry3d>& poses) {
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  for (const auto& p : poses) {
-    sum += p.linear();
-    t += p.translation();
-  }
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = svd.matrixU() * D * svd.matrixV().transpose();
-  out.translation() = t / static_cast<double>(poses.size());
-  return out;
-}
 
 // left perturbation: exp(w) * R, t + v
 Eigen::Isometry3d perturbed(const Eigen::Isometry3d& T, const double* d) {
@@ -44,20 +29,23 @@ struct Observation {
   Eigen::Vector2d px;
 };
 
+// a solver failure: no file involved, so no location
+Diagnostic failure(std::string message) { return {"", 0, 0, "", std::move(message)}; }
+
 }  // namespace
 
-std::variant<ExtrinsicsResult, std::string> calibrateExtrinsics(const BoardSpec& board,
-                                                               const std::vector<CameraViews>& cameras,
-                                                               int reference, int min_shared_frames) {
+Result<ExtrinsicsResult> calibrateExtrinsics(const BoardSpec& board, const std::vector<CameraViews>& cameras,
+                                             int reference, int min_shared_frames) {
   const int nc = static_cast<int>(cameras.size());
-  if (nc < 2) return "need at least 2 cameras, got " + std::to_string(nc);
-  if (reference < 0 || reference >= nc) return "reference camera index out of range";
+  if (nc < 2) return failure("need at least 2 cameras, got " + std::to_string(nc));
+  if (reference < 0 || reference >= nc) return failure("reference camera index out of range");
   const std::size_t nf = cameras.front().detections.size();
   for (const auto& c : cameras) {
     if (c.detections.size() != nf)
-      return "camera " + c.name + " has " + std::to_string(c.detections.size()) + " frames, camera " +
-             cameras.front().name + " has " + std::to_string(nf) + ": frames must be taken by all cameras at once";
-    if (const std::string why = c.camera.check(); !why.empty()) return "camera " + c.name + ": " + why;
+      return failure("camera " + c.name + " has " + std::to_string(c.detections.size()) + " frames, camera " +
+                     cameras.front().name + " has " + std::to_string(nf) +
+                     ": frames must be taken by all cameras at once");
+    if (const std::string why = c.camera.check(); !why.empty()) return failure("camera " + c.name + ": " + why);
   }
   // board pose per camera and frame
   std::vector<std::vector<std::optional<Eigen::Isometry3d>>> T_cb(static_cast<std::size_t>(nc),
@@ -100,9 +88,10 @@ std::variant<ExtrinsicsResult, std::string> calibrateExtrinsics(const BoardSpec&
         for (int k = 0; k < nc; ++k) other = other || (k != c && seen(k, f));
         shared += seen(c, f) && other;
       }
-      return "camera " + cameras[static_cast<std::size_t>(c)].name + " sees the board together with the other cameras in " +
-             std::to_string(shared) + " frames; need at least " + std::to_string(min_shared_frames) +
-             " (linked to the reference " + cameras[static_cast<std::size_t>(reference)].name + ")";
+      return failure("camera " + cameras[static_cast<std::size_t>(c)].name +
+                     " sees the board together with the other cameras in " + std::to_string(shared) +
+                     " frames; need at least " + std::to_string(min_shared_frames) + " (linked to the reference " +
+                     cameras[static_cast<std::size_t>(reference)].name + ")");
     }
 
   // frames seen by two or more cameras, with their board pose in the reference frame

@@ -4,12 +4,14 @@
 #include <opencv2/core/eigen.hpp>
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "detail/yaml_util.hpp"
+#include "tangent/calib/pose_math.hpp"
+#include "tangent/core/yaml_writer.hpp"
 
 namespace tangent::calib {
 
@@ -63,27 +65,6 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-Eigen::Matrix3d projectToRotation(const Eigen::Matrix3d& M) {
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
-  return svd.matrixU() * D * svd.matrixV().transpose();
-}
-
-// chordal mean of the rotations, mean of the translations
-Eigen::Isometry3d averagePose(const std::vector<Eigen::Isometry3d>& poses) {
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  for (const auto& p : poses) {
-    sum += p.linear();
-    t += p.translation();
-  }
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = projectToRotation(sum);
-  out.translation() = t / static_cast<double>(poses.size());
-  return out;
-}
-
 void split(const std::vector<Eigen::Isometry3d>& poses, std::vector<cv::Mat>* R, std::vector<cv::Mat>* t) {
   for (const auto& p : poses) {
     cv::Mat r, tt;
@@ -100,7 +81,7 @@ Eigen::Isometry3d join(const cv::Mat& R, const cv::Mat& t) {
   cv::cv2eigen(R, r);
   cv::cv2eigen(t, tt);
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = projectToRotation(r);
+  out.linear() = nearestRotation(r);
   out.translation() = tt;
   return out;
 }
@@ -139,19 +120,22 @@ std::string checkHandEyeMotion(const std::vector<Eigen::Isometry3d>& T_base_grip
   return {};
 }
 
-std::variant<HandEyeResult, std::string> solveHandEye(HandEyeSetup setup,
-                                                     const std::vector<Eigen::Isometry3d>& T_base_gripper,
-                                                     const std::vector<Eigen::Isometry3d>& T_camera_board,
-                                                     HandEyeMethod method) {
+namespace {
+// a solver failure: no file involved, so no location
+Diagnostic failure(std::string message) { return {"", 0, 0, "", std::move(message)}; }
+}  // namespace
+
+Result<HandEyeResult> solveHandEye(HandEyeSetup setup, const std::vector<Eigen::Isometry3d>& T_base_gripper,
+                                   const std::vector<Eigen::Isometry3d>& T_camera_board, HandEyeMethod method) {
   if (T_base_gripper.size() != T_camera_board.size())
-    return "robot poses (" + std::to_string(T_base_gripper.size()) + ") and board poses (" +
-           std::to_string(T_camera_board.size()) + ") do not pair up";
+    return failure("robot poses (" + std::to_string(T_base_gripper.size()) + ") and board poses (" +
+                   std::to_string(T_camera_board.size()) + ") do not pair up");
   if (T_base_gripper.size() < 3)
-    return "need at least 3 usable views with robot poses, found " + std::to_string(T_base_gripper.size());
+    return failure("need at least 3 usable views with robot poses, found " + std::to_string(T_base_gripper.size()));
   for (std::size_t i = 0; i < T_base_gripper.size(); ++i)
     if (!T_base_gripper[i].matrix().allFinite() || !T_camera_board[i].matrix().allFinite())
-      return "view " + std::to_string(i) + " has a non-finite pose";
-  if (std::string why = checkHandEyeMotion(T_base_gripper, setup); !why.empty()) return why;
+      return failure("view " + std::to_string(i) + " has a non-finite pose");
+  if (std::string why = checkHandEyeMotion(T_base_gripper, setup); !why.empty()) return failure(std::move(why));
 
   const bool in_hand = setup == HandEyeSetup::kEyeInHand;
   // the eye-to-hand chain has the eye-in-hand form with the inverse robot poses
@@ -195,10 +179,10 @@ std::variant<HandEyeResult, std::string> solveHandEye(HandEyeSetup setup,
       r.Y = averagePose(Ys);
     }
   } catch (const cv::Exception& e) {
-    return std::string("hand-eye (") + toString(method) + ") failed: " + e.err;
+    return failure(std::string("hand-eye (") + toString(method) + ") failed: " + e.err);
   }
   if (!r.X.matrix().allFinite() || !r.Y.matrix().allFinite())
-    return std::string("hand-eye (") + toString(method) + ") gave a non-finite result";
+    return failure(std::string("hand-eye (") + toString(method) + ") gave a non-finite result");
   double sr = 0, st = 0;
   for (std::size_t i = 0; i < motion.size(); ++i) {
     const Eigen::Isometry3d Yi = motion[i] * r.X * T_camera_board[i];
@@ -230,44 +214,50 @@ const char* yName(HandEyeSetup s) { return s == HandEyeSetup::kEyeInHand ? "T_ba
 }  // namespace
 
 std::string writeHandEye(const HandEyeCalibration& c) {
-  using detail::matrixText;
-  using detail::num;
+  using tangent::detail::yamlMatrix;
+  using tangent::detail::yamlNumber;
   std::string out = "format: tangent/handeye\nversion: 1\nsetup: " + std::string(toString(c.setup)) +
                     "\nmethod: " + toString(c.method) + "\n";
-  out += std::string(xName(c.setup)) + ": " + matrixText(c.X.matrix()) + "\n";
-  out += std::string(yName(c.setup)) + ": " + matrixText(c.Y.matrix()) + "\n";
+  out += std::string(xName(c.setup)) + ": " + yamlMatrix(c.X.matrix()) + "\n";
+  out += std::string(yName(c.setup)) + ": " + yamlMatrix(c.Y.matrix()) + "\n";
   // optional on read (a hand-written file may not know it): written only when known
   if (c.views > 0) out += "views: " + std::to_string(c.views) + "\n";
-  out += "residuals: {rms_rotation_deg: " + num(c.rms_rotation_deg) + ", rms_translation_mm: " + num(c.rms_translation_mm) + "}\n";
+  out += "residuals: {rms_rotation_deg: " + yamlNumber(c.rms_rotation_deg) +
+         ", rms_translation_mm: " + yamlNumber(c.rms_translation_mm) + "}\n";
   return out;
 }
 
-std::variant<HandEyeCalibration, FileError> parseHandEye(const std::string& text, const std::string& filename) {
-  using namespace detail;
-  return parseWith<HandEyeCalibration>(text, filename, [&](const YAML::Node& root) {
-    checkHeader(root, "tangent/handeye");
-    HandEyeCalibration c;
-    const YAML::Node setup = need(root, "setup");
-    const std::string s = scalar(setup, "setup");
-    if (s == "eye-in-hand")
-      c.setup = HandEyeSetup::kEyeInHand;
-    else if (s == "eye-to-hand")
-      c.setup = HandEyeSetup::kEyeToHand;
+Result<HandEyeCalibration> parseHandEye(const std::string& text, const std::string& filename) {
+  using detail::YamlNode;
+  Diagnostics errors;
+  detail::YamlReader r(filename, &errors);
+  const auto root = r.parse(text);
+  if (!root) return errors;
+  r.header(*root, "tangent/handeye", 1);
+  HandEyeCalibration c;
+  const YamlNode setup = r.required(*root, "setup");
+  bool setup_known = false;
+  if (const auto s = r.string(setup)) {
+    setup_known = *s == "eye-in-hand" || *s == "eye-to-hand";
+    if (setup_known)
+      c.setup = *s == "eye-in-hand" ? HandEyeSetup::kEyeInHand : HandEyeSetup::kEyeToHand;
     else
-      fail(setup, "setup", "unknown setup '" + s + "' (expected eye-in-hand or eye-to-hand)");
-    if (const YAML::Node m = root["method"]; m.IsDefined() && !parseHandEyeMethod(scalar(m, "method"), &c.method))
-      fail(m, "method", "unknown method '" + m.Scalar() + "'");
-    c.X = transform(need(root, xName(c.setup)), xName(c.setup));
-    c.Y = transform(need(root, yName(c.setup)), yName(c.setup));
-    if (const YAML::Node v = root["views"]; v.IsDefined()) c.views = positiveInt(v, "views");
-    return c;
-  });
+      r.error(setup, "unknown setup '" + *s + "' (expected eye-in-hand or eye-to-hand)");
+  }
+  if (const YamlNode m = r.optional(*root, "method"); m.node.IsDefined())
+    if (const auto name = r.string(m); name && !parseHandEyeMethod(*name, &c.method))
+      r.error(m, "unknown method '" + *name + "'");
+  // the transforms' keys depend on the setup: without a known setup there is nothing to look for
+  if (setup_known) {
+    if (const auto X = r.transform(r.required(*root, xName(c.setup)))) c.X = *X;
+    if (const auto Y = r.transform(r.required(*root, yName(c.setup)))) c.Y = *Y;
+  }
+  if (const YamlNode v = r.optional(*root, "views"); v.node.IsDefined())
+    if (const auto n = detail::positiveInt(r, v)) c.views = *n;
+  if (!errors.empty()) return errors;
+  return c;
 }
 
-std::variant<HandEyeCalibration, FileError> readHandEye(const std::string& path) {
-  auto text = detail::readFile(path);
-  if (auto* e = std::get_if<FileError>(&text)) return *e;
-  return parseHandEye(std::get<std::string>(text), path);
-}
+Result<HandEyeCalibration> readHandEye(const std::string& path) { return tangent::detail::parseFile(path, parseHandEye); }
 
 }  // namespace tangent::calib

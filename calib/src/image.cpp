@@ -16,22 +16,23 @@ namespace tangent::calib {
 
 namespace fs = std::filesystem;
 
-std::variant<Image8, FileError> readGrayImage(const std::string& path) {
+Result<Image8> readGrayImage(const std::string& path) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return FileError{path, 0, 0, "", "image not found"};
+  if (!fs::is_regular_file(path, ec)) return Diagnostic{path, 0, 0, "", "image not found"};
   cv::Mat m;
   try {
     m = cv::imread(path, cv::IMREAD_GRAYSCALE);
   } catch (const cv::Exception& e) {
-    return FileError{path, 0, 0, "", std::string("cannot decode image: ") + e.what()};
+    return Diagnostic{path, 0, 0, "", std::string("cannot decode image: ") + e.what()};
   }
-  if (m.empty()) return FileError{path, 0, 0, "", "cannot decode image (not a PNG/JPEG/BMP/TIFF file?)"};
+  if (m.empty()) return Diagnostic{path, 0, 0, "", "cannot decode image (not a PNG/JPEG/BMP/TIFF file?)"};
   Image8 out(m.cols, m.rows, 1);
   for (int y = 0; y < m.rows; ++y) std::memcpy(&out.at(0, y), m.ptr<std::uint8_t>(y), static_cast<std::size_t>(m.cols));
   return out;
 }
 
 namespace {
+// empty when written, else why not
 std::string writeBytesAtomic(const std::string& path, const char* data, std::size_t size) {
   const fs::path target(path);
   std::error_code ec;
@@ -58,8 +59,10 @@ std::string writeBytesAtomic(const std::string& path, const char* data, std::siz
 }
 }  // namespace
 
-std::string writePng(const std::string& path, const Image8& image) {
-  if (image.empty() || (image.channels != 1 && image.channels != 3)) return "empty image or unsupported channel count";
+Diagnostics writePng(const std::string& path, const Image8& image) {
+  auto problem = [&](const std::string& why) { return Diagnostics{{path, 0, 0, "", why}}; };
+  if (image.empty() || (image.channels != 1 && image.channels != 3))
+    return problem("empty image or unsupported channel count");
   cv::Mat m(image.height, image.width, image.channels == 1 ? CV_8UC1 : CV_8UC3,
             const_cast<std::uint8_t*>(image.pixels.data()));
   cv::Mat bgr;
@@ -68,17 +71,20 @@ std::string writePng(const std::string& path, const Image8& image) {
   else
     bgr = m;
   std::vector<std::uint8_t> bytes;
-  if (!cv::imencode(".png", bgr, bytes)) return "PNG encoding failed";
-  return writeBytesAtomic(path, reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  if (!cv::imencode(".png", bgr, bytes)) return problem("PNG encoding failed");
+  const std::string why = writeBytesAtomic(path, reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  return why.empty() ? Diagnostics{} : problem(why);
 }
 
-std::string writeTextAtomic(const std::string& path, const std::string& text) {
-  return writeBytesAtomic(path, text.data(), text.size());
+Diagnostics writeTextAtomic(const std::string& path, const std::string& text) {
+  const std::string why = writeBytesAtomic(path, text.data(), text.size());
+  if (why.empty()) return {};
+  return {{path, 0, 0, "", why}};
 }
 
-std::variant<std::vector<std::string>, FileError> listImages(const std::string& dir) {
+Result<std::vector<std::string>> listImages(const std::string& dir) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return FileError{dir, 0, 0, "", "image folder not found"};
+  if (!fs::is_directory(dir, ec)) return Diagnostic{dir, 0, 0, "", "image folder not found"};
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     if (!e.is_regular_file()) continue;
@@ -87,9 +93,9 @@ std::variant<std::vector<std::string>, FileError> listImages(const std::string& 
     if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff")
       out.push_back(e.path().string());
   }
-  if (ec) return FileError{dir, 0, 0, "", "cannot list folder: " + ec.message()};
+  if (ec) return Diagnostic{dir, 0, 0, "", "cannot list folder: " + ec.message()};
   std::sort(out.begin(), out.end());
-  if (out.empty()) return FileError{dir, 0, 0, "", "no images (.png, .jpg, .bmp, .tif) in folder"};
+  if (out.empty()) return Diagnostic{dir, 0, 0, "", "no images (.png, .jpg, .bmp, .tif) in folder"};
   return out;
 }
 

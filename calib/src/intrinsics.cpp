@@ -51,39 +51,37 @@ double rms(const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& b)
 
 }  // namespace
 
-std::variant<IntrinsicsResult, FileError> calibrateIntrinsics(const BoardSpec& board,
-                                                              const std::vector<BoardDetection>& views,
-                                                              const IntrinsicsOptions& options,
-                                                              const std::string& source) {
+Result<IntrinsicsResult> calibrateIntrinsics(const BoardSpec& board, const std::vector<BoardDetection>& views,
+                                             const IntrinsicsOptions& options, const std::string& source) {
   std::vector<const BoardDetection*> usable;
   for (const auto& v : views)
     if (v.ok) usable.push_back(&v);
   const int needed = std::max(3, options.min_views);
   if (static_cast<int>(usable.size()) < needed)
-    return FileError{source, 0, 0, "", "need at least " + std::to_string(needed) + " usable board views, found " +
+    return Diagnostic{source, 0, 0, "", "need at least " + std::to_string(needed) + " usable board views, found " +
                                            std::to_string(usable.size())};
   const int W = usable.front()->width, H = usable.front()->height;
   for (const auto* v : usable) {
     if (v->ids.size() != v->corners_px.size())
-      return FileError{v->image, 0, 0, "", "detection has " + std::to_string(v->ids.size()) + " ids but " +
+      return Diagnostic{v->image, 0, 0, "", "detection has " + std::to_string(v->ids.size()) + " ids but " +
                                                std::to_string(v->corners_px.size()) + " corners"};
     for (std::size_t k = 0; k < v->ids.size(); ++k)
       if (!v->corners_px[k].allFinite() || v->ids[k] < 0 || v->ids[k] >= board.cornerCount())
-        return FileError{v->image, 0, 0, "", "corner " + std::to_string(k) + " is not finite or has an id outside the board"};
+        return Diagnostic{v->image, 0, 0, "", "corner " + std::to_string(k) + " is not finite or has an id outside the board"};
   }
   for (const auto* v : usable)
     if (v->width != W || v->height != H)
-      return FileError{v->image, 0, 0, "", "image is " + std::to_string(v->width) + "x" + std::to_string(v->height) +
+      return Diagnostic{v->image, 0, 0, "", "image is " + std::to_string(v->width) + "x" + std::to_string(v->height) +
                                                ", the others are " + std::to_string(W) + "x" + std::to_string(H)};
   std::vector<std::vector<cv::Point3f>> object(usable.size());
   std::vector<std::vector<cv::Point2f>> image(usable.size());
   for (std::size_t i = 0; i < usable.size(); ++i) toCv(board, *usable[i], &object[i], &image[i]);
 
   if (options.model == DistortionModel::kNone)
-    return FileError{source, 0, 0, "", "choose a distortion model to estimate (plumb_bob or fisheye)"};
+    return Diagnostic{source, 0, 0, "", "choose a distortion model to estimate (plumb_bob or fisheye)"};
   const bool fisheye = options.model == DistortionModel::kFisheye;
   if (fisheye && options.fix_tangential)
-    return FileError{source, 0, 0, "", "the fisheye model has no tangential terms to fix"};
+    return Diagnostic{source, 0, 0, "", "the fisheye model has no tangential terms to fix"};
   cv::Mat K, dist;
   std::vector<cv::Mat> rvecs, tvecs;
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12);
@@ -107,7 +105,7 @@ std::variant<IntrinsicsResult, FileError> calibrateIntrinsics(const BoardSpec& b
       rms_px = cv::calibrateCamera(object, image, cv::Size(W, H), K, dist, rvecs, tvecs, flags, criteria);
     }
   } catch (const cv::Exception& e) {
-    return FileError{source, 0, 0, "", std::string("calibration failed: ") + e.err};
+    return Diagnostic{source, 0, 0, "", std::string("calibration failed: ") + e.err};
   }
   IntrinsicsResult out;
   CameraModel& cam = out.camera;
@@ -135,7 +133,7 @@ std::variant<IntrinsicsResult, FileError> calibrateIntrinsics(const BoardSpec& b
   // returns no error, so the same figure is computed from the views
   out.rms_px = fisheye ? (corners ? std::sqrt(sum_sq / static_cast<double>(corners)) : std::nan("")) : rms_px;
   if (const std::string why = cam.check(); !why.empty() || !std::isfinite(out.rms_px))
-    return FileError{source, 0, 0, "", "calibration diverged (" + (why.empty() ? std::string("non-finite error") : why) +
+    return Diagnostic{source, 0, 0, "", "calibration diverged (" + (why.empty() ? std::string("non-finite error") : why) +
                                            "); add views with the board tilted and in the image corners"};
   return out;
 }

@@ -1,5 +1,9 @@
 #include "tangent/constraints/atacom.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,10 +24,79 @@ double slackDerivative(SlackFunction f, double mu, double beta, double tau, doub
 
 namespace {
 
-// The factorisation after the rows are sorted (see the class comment). MatN/VecN are n x n / n
-// matrices: fixed-size for n = 7, preallocated members otherwise, so nothing allocates.
-template <class MatN, class VecN, class Llt, class Svd, class Eig>
-void factorise(AtacomCore::Work& w, int n, int mf, int mn, MatN& M, MatN& R, VecN& z, VecN& x, VecN& t, Llt& llt,
+// The symmetric eigensolver of the n != 7 path. SelfAdjointEigenSolver<MatrixXd>::compute()
+// allocates once per call when it forms eigenvectors (HouseholderSequence::evalTo makes a new
+// workspace vector at dynamic sizes; kinematics_alloc_test.cpp caught it), so these are its steps
+// with every buffer preallocated: scale to [-1, 1], tridiagonalise, QR-iterate the tridiagonal
+// matrix, V = Q V_tri. The same interface as the solver factorise() uses for n = 7.
+class DynamicSymmetricEigen {
+ public:
+  explicit DynamicSymmetricEigen(int n)
+      : tri_(n), eig_(n), diag_(n), sub_(n > 1 ? n - 1 : 0), work_(n), lambda_(n), Q_(n, n), V_(n, n) {}
+  DynamicSymmetricEigen& compute(const Eigen::MatrixXd& M, int options = Eigen::ComputeEigenvectors) {
+    double scale = M.cwiseAbs().maxCoeff();
+    if (!(scale > 0)) scale = 1;
+    tri_.compute(M / scale);
+    diag_ = tri_.diagonal();
+    sub_ = tri_.subDiagonal();
+    eig_.computeFromTridiagonal(diag_, sub_, options);
+    lambda_ = eig_.eigenvalues() * scale;
+    if (options & Eigen::ComputeEigenvectors) {
+      tri_.matrixQ().evalTo(Q_, work_);
+      V_.noalias() = Q_ * eig_.eigenvectors();
+    }
+    return *this;
+  }
+  const Eigen::VectorXd& eigenvalues() const { return lambda_; }  // ascending
+  const Eigen::MatrixXd& eigenvectors() const { return V_; }
+
+ private:
+  Eigen::Tridiagonalization<Eigen::MatrixXd> tri_;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
+  Eigen::VectorXd diag_, sub_, work_, lambda_;
+  Eigen::MatrixXd Q_, V_;
+};
+
+}  // namespace
+
+// Everything solve() writes, sized at construction: the row buffers shared with the factorisation
+// below and the n x n solvers for n != 7 (n = 7 uses fixed-size matrices on the stack).
+struct AtacomCore::Work {
+  Work(int n, int m)
+      : Ft(Eigen::MatrixXd::Zero(n, m)),
+        rf(Eigen::VectorXd::Zero(m)),
+        S(Eigen::MatrixXd::Zero(n + m, n)),
+        y(Eigen::VectorXd::Zero(n + m)),
+        Ht(Eigen::MatrixXd::Zero(n, n)),
+        h(Eigen::VectorXd::Zero(n)),
+        M(n, n),
+        R(n, n),
+        llt(n),
+        svd(n, n, Eigen::ComputeFullV),
+        eig(n),
+        z(n),
+        x(n),
+        t(n) {}
+  Eigen::MatrixXd Ft;  // n x m: columns D^-1 h_i of the far rows
+  Eigen::VectorXd rf;  // m: D^-1 (ψ + λ_c c)_i of the far rows
+  Eigen::MatrixXd S;   // (n + m) x n: [R_0; D^-1 H_near]
+  Eigen::VectorXd y;   // n + m: its right-hand side
+  Eigen::MatrixXd Ht;  // n x n: H_t^T H_t of the touching rows (lower triangle)
+  Eigen::VectorXd h;   // n: one row of H = J_k G
+  Eigen::MatrixXd M, R;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd;
+  DynamicSymmetricEigen eig;
+  Eigen::VectorXd z, x, t;
+};
+
+namespace {
+
+// The factorisation after the rows are sorted (see the class comment). W is AtacomCore::Work;
+// MatN/VecN are n x n / n matrices: fixed-size for n = 7, preallocated in Work otherwise, so
+// nothing allocates.
+template <class W, class MatN, class VecN, class Llt, class Svd, class Eig>
+void factorise(W& w, int n, int mf, int mn, MatN& M, MatN& R, VecN& z, VecN& x, VecN& t, Llt& llt,
                Svd& svd, Eig& eig, const Eigen::Ref<const Eigen::VectorXd>& u_rfm, Eigen::Ref<Eigen::VectorXd> u_aux,
                Eigen::Ref<Eigen::VectorXd> u_tangent, double* sigma_min, double* sigma_max) {
   // far rows in normal-equation form: M_far = I + F F^T, its right-hand side F r_far
@@ -98,22 +171,37 @@ void factorise(AtacomCore::Work& w, int n, int mf, int mn, MatN& M, MatN& R, Vec
 
 }  // namespace
 
-AtacomCore::AtacomCore(int dof, int rows)
-    : n_(dof),
-      m_(rows),
-      M_(dof, dof),
-      R_(dof, dof),
-      llt_(dof),
-      svd_(dof, dof, Eigen::ComputeFullV),
-      eig_(dof),
-      z_(dof),
-      x_(dof),
-      t_(dof) {
-  w_.Ft.setZero(dof, rows);
-  w_.rf.setZero(rows);
-  w_.S.setZero(dof + rows, dof);
-  w_.y.setZero(dof + rows);
+AtacomCore::AtacomCore(int dof, int rows) : n_(dof), m_(rows), w_(std::make_unique<Work>(dof, rows)) {}
+AtacomCore::~AtacomCore() = default;
+AtacomCore::AtacomCore(AtacomCore&&) noexcept = default;
+AtacomCore& AtacomCore::operator=(AtacomCore&&) noexcept = default;
+AtacomCore::AtacomCore(const AtacomCore& other)
+    : n_(other.n_),
+      m_(other.m_),
+      m_near_(other.m_near_),
+      m_touching_(other.m_touching_),
+      w_(std::make_unique<Work>(*other.w_)),
+      sigma_min_(other.sigma_min_),
+      sigma_max_(other.sigma_max_),
+      touching_sigma_min_(other.touching_sigma_min_) {}
+AtacomCore& AtacomCore::operator=(const AtacomCore& other) {
+  if (this != &other) *this = AtacomCore(other);
+  return *this;
 }
+
+namespace {
+
+// σ_min of the touching rows' H from the eigenvalues of H_t^T H_t (ascending): of its n
+// eigenvalues only the largest min(m_t, n) belong to singular values of H_t.
+template <class Eig>
+double smallestSingularValue(Eig& eig, const Eigen::MatrixXd& HtH, int n, int touching) {
+  if (touching == 0) return std::numeric_limits<double>::infinity();
+  eig.compute(HtH, Eigen::EigenvaluesOnly);
+  const double lambda = eig.eigenvalues()[n - std::min(touching, n)];
+  return std::sqrt(std::max(lambda, 0.0));
+}
+
+}  // namespace
 
 void AtacomCore::solve(const Eigen::Ref<const Eigen::VectorXd>& k, const Eigen::Ref<const Eigen::MatrixXd>& J,
                        const Eigen::Ref<const Eigen::VectorXd>& psi_z, const Eigen::Ref<const Eigen::VectorXd>& v_max,
@@ -127,7 +215,9 @@ void AtacomCore::solve(const Eigen::Ref<const Eigen::VectorXd>& k, const Eigen::
   if (p.slack == SlackFunction::kSoftCorner) saturated_beta_mu = -std::log(p.tau) * (1 + 1e-9);
   const double saturated_a = p.slack == SlackFunction::kSoftCorner ? 1 / p.tau - 1 : 1 / p.tau;
   // rows: slack, residual, slack derivative, drift (§2 steps 2-5), sorted into far and near
-  int mf = 0, mn = 0;
+  Work& w = *w_;
+  int mf = 0, mn = 0, mt = 0;
+  w.Ht.setZero();
   for (int i = 0; i < m_; ++i) {
     const double mu = std::max(-k[i], p.tau);
     const double c = k[i] + mu;
@@ -136,40 +226,52 @@ void AtacomCore::solve(const Eigen::Ref<const Eigen::VectorXd>& k, const Eigen::
     double psi = psi_z[i];  // J_k f = 0 for a velocity-controlled arm
     if (p.drift_clipping) psi = std::max(psi, 0.0);
     const double inv_a = 1 / a;
-    auto h = w_.Ft.col(mf);  // D^-1 h_i, written where a far row keeps it
+    auto h = w.Ft.col(mf);  // D^-1 h_i, written where a far row keeps it
     double hh = 0;
     for (int j = 0; j < n_; ++j) {
       h[j] = J(i, j) * v_max[j] * inv_a;
       hh += h[j] * h[j];
     }
+    if (k[i] > -p.tau) {
+      // a touching row: its h_i = (J_k G)_i joins H_t^T H_t (lower triangle), for §7's report
+      for (int j = 0; j < n_; ++j) w.h[j] = J(i, j) * v_max[j];
+      for (int c2 = 0; c2 < n_; ++c2)
+        for (int r2 = c2; r2 < n_; ++r2) w.Ht(r2, c2) += w.h[r2] * w.h[c2];
+      ++mt;
+    }
     const double r = (psi + p.lambda_c * c) * inv_a;
     if (hh <= 1) {
-      w_.rf[mf++] = r;
+      w.rf[mf++] = r;
     } else {
-      w_.S.row(n_ + mn) = h.transpose();
-      w_.y[n_ + mn] = r;
+      w.S.row(n_ + mn) = h.transpose();
+      w.y[n_ + mn] = r;
       ++mn;
     }
   }
   m_near_ = mn;
+  m_touching_ = mt;
   if (n_ == 7) {
     Eigen::Matrix<double, 7, 7> M, R;
     Eigen::Matrix<double, 7, 1> z, x, t;
     Eigen::LLT<Eigen::Matrix<double, 7, 7>> llt;
     Eigen::JacobiSVD<Eigen::Matrix<double, 7, 7>> svd;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> eig;
-    factorise(w_, n_, mf, mn, M, R, z, x, t, llt, svd, eig, u_rfm, u_aux, u_tangent, &sigma_min_, &sigma_max_);
+    factorise(w, n_, mf, mn, M, R, z, x, t, llt, svd, eig, u_rfm, u_aux, u_tangent, &sigma_min_, &sigma_max_);
+    touching_sigma_min_ = smallestSingularValue(eig, w.Ht, n_, mt);
   } else {
-    factorise(w_, n_, mf, mn, M_, R_, z_, x_, t_, llt_, svd_, eig_, u_rfm, u_aux, u_tangent, &sigma_min_, &sigma_max_);
+    factorise(w, n_, mf, mn, w.M, w.R, w.z, w.x, w.t, w.llt, w.svd, w.eig, u_rfm, u_aux, u_tangent, &sigma_min_,
+              &sigma_max_);
+    touching_sigma_min_ = smallestSingularValue(w.eig, w.Ht, n_, mt);
   }
 }
 
 int saturate(const Eigen::Ref<const Eigen::VectorXd>& u_aux, const Eigen::Ref<const Eigen::VectorXd>& t,
-             Eigen::Ref<Eigen::VectorXd> u_out) {
+             Eigen::Ref<Eigen::VectorXd> u_out, double* factor) {
   if (u_aux.cwiseAbs().maxCoeff() > 1) {
     u_out = u_aux + t;
     const double scale = u_out.cwiseAbs().maxCoeff();
     if (scale > 1) u_out /= scale;
+    if (factor) *factor = scale > 1 ? 1 / scale : 1.0;
     return 2;
   }
   double s = 1;
@@ -179,6 +281,7 @@ int saturate(const Eigen::Ref<const Eigen::VectorXd>& u_aux, const Eigen::Ref<co
   }
   s = std::max(s, 0.0);
   u_out = u_aux + s * t;
+  if (factor) *factor = s;
   return s < 1 ? 1 : 0;
 }
 

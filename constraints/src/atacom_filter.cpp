@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "tangent/constraints/filter_config.hpp"
+
 namespace tangent::constraints {
 
 const char* toString(FilterStatus status) {
@@ -17,11 +19,19 @@ const char* toString(FilterStatus status) {
   return "?";
 }
 
+Result<AtacomFilter> AtacomFilter::create(RowSet rows, FilterConfig config) {
+  const int n = rows.dof();
+  // the documented defaults for the two per-joint vectors, and only for empty ones: a wrong size
+  // is an error (the URDF limits are finite and > 0: RobotModel checks them)
+  if (config.v_max.size() == 0) config.v_max = rows.velocityLimits();
+  if (config.a_max.size() == 0) config.a_max = Eigen::VectorXd::Constant(n, kDefaultDeceleration_radps2);
+  if (Diagnostics errors = validate(config, n); !errors.empty()) return errors;
+  return AtacomFilter(std::move(rows), std::move(config));
+}
+
 AtacomFilter::AtacomFilter(RowSet rows, FilterConfig config)
     : rows_(std::move(rows)), config_(std::move(config)), core_(rows_.dof(), rows_.rows()) {
   const int n = rows_.dof(), m = rows_.rows();
-  if (config_.v_max.size() != n) config_.v_max = Eigen::VectorXd::Ones(n);
-  if (config_.a_max.size() != n) config_.a_max = Eigen::VectorXd::Constant(n, 10.0);
   k_.setZero(m);
   psi_.setZero(m);
   beta_.resize(m);
@@ -39,6 +49,7 @@ AtacomFilter::AtacomFilter(RowSet rows, FilterConfig config)
   u_tan_.setZero(n);
   u_.setZero(n);
   dq_.setZero(n);
+  dq_unscaled_.setZero(n);
   Jdq_.setZero(m);
   Jtan_.setZero(m);
   dq_corr_.setZero(n);
@@ -58,17 +69,21 @@ FilterStep AtacomFilter::reject(Eigen::Ref<Eigen::VectorXd> dq_safe) {
 }
 
 FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq_policy,
-                              double now, double action_time, double state_time, Eigen::Ref<Eigen::VectorXd> dq_safe) {
+                              const StepTimes& times, Eigen::Ref<Eigen::VectorXd> dq_safe) {
   FilterStep out;
   const int n = rows_.dof(), m = rows_.rows();
-  // NaN/Inf anywhere in the inputs: zero velocity, never propagate (atacom.md §7)
+  const double now = times.now_s, action_time = times.action_time_s, state_time = times.state_time_s;
+  // NaN/Inf anywhere in the inputs: zero velocity, never propagate (constraints/README.md#invalid-input)
   if (q.size() != n || dq_policy.size() != n || dq_safe.size() != n || !q.allFinite() || !dq_policy.allFinite() ||
       !std::isfinite(now) || !std::isfinite(action_time) || !std::isfinite(state_time)) {
     return reject(dq_safe);
   }
-  // stale input: the action becomes a brake ramp toward zero within the deceleration limit, and
-  // still goes through the filter so the constraints keep holding while stopping
-  const bool stale = now - action_time > config_.stale_after_s || now - state_time > config_.stale_after_s;
+  // stale input (too old, or dated in the future beyond clock rounding): the action becomes a
+  // brake ramp toward zero within the deceleration limit, and still goes through the filter so
+  // the constraints keep holding while stopping
+  const double action_age = now - action_time, state_age = now - state_time;
+  const bool stale = action_age > config_.stale_after_s || state_age > config_.stale_after_s ||
+                     action_age < -kFutureTolerance_s || state_age < -kFutureTolerance_s;
   if (stale) {
     for (int j = 0; j < n; ++j) {
       const double step = config_.a_max[j] * config_.dt_s;
@@ -109,7 +124,9 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
   out.touching = static_cast<int>(touching_.size());
 
   core_.solve(k_, J_, psi_, config_.v_max, beta_, u_rfm_, config_.atacom, u_aux_, u_tan_);
-  const int saturated = saturate(u_aux_, u_tan_, u_);
+  dq_unscaled_ = (u_aux_ + u_tan_).cwiseProduct(config_.v_max);
+  double saturation = 1;
+  const int saturated = saturate(u_aux_, u_tan_, u_, &saturation);
   dq_ = u_.cwiseProduct(config_.v_max);
   if (stale) {
     // the filter may bend the ramp slightly (B_q is close to, not exactly, I); keep it within the
@@ -120,7 +137,7 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
     }
   }
 
-  // discrete-time guard (atacom.md §8), on the tangential part only so that error correction
+  // discrete-time guard (constraints/README.md#the-discrete-time-guard), on the tangential part only so that error correction
   // always acts: the largest s in [0, 1] such that every row, predicted to second order, keeps
   //   k + dt (J (q̇_corr + s q̇_tan) + ψ) + ½ L (dt |q̇|)^2 <= max(k, (1 - γ) k)
   // with L the rows' curvature bound (|q̇| taken at s = 1, which is conservative). The linear
@@ -151,7 +168,14 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
   }
   dq_safe = dq_;
   previous_ = dq_;
-  out.scale = s;
+  // what was applied, and why (FilterStep)
+  const double unscaled = dq_unscaled_.norm();
+  out.scale = unscaled > 0 ? dq_.norm() / unscaled : 1.0;
+  out.saturation_scale = saturation;
+  out.guard_scale = s;
+  out.bq_sigma_max = 1 / core_.sigmaMin();
+  out.touching_sigma_min = core_.touchingSigmaMin();
+  out.over_constrained = out.touching > n;
   if (stale) {
     out.status = FilterStatus::kStale;
   } else if (out.k_max > config_.atacom.tau) {

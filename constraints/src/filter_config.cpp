@@ -1,9 +1,11 @@
 #include "tangent/constraints/filter_config.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
-#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/core/yaml_reader.hpp"
 #include "tangent/constraints/srdf.hpp"
 
 namespace tangent::constraints {
@@ -50,7 +52,7 @@ Result<FilterFile> parseFilterFile(const std::string& text, const std::string& f
   if (auto g = r.optional(*root, "guard"); g.present() && r.expectMap(g)) {
     if (auto n = r.optional(g, "gamma"); n.present())
       if (auto v = r.nonNegative(n)) {
-        if (*v > 1) r.error(n, "must be in [0, 1]");
+        if (*v >= 1) r.error(n, "must be in [0, 1)");
         f.filter.guard_gamma = *v;
       }
     if (auto n = r.optional(g, "curvature"); n.present())
@@ -136,7 +138,9 @@ Result<RowSetOptions> rowOptions(const FilterFile& file, const RobotModel& model
 
 FilterConfig makeConfig(const FilterFile& file, const RobotModel& model, double rate_hz) {
   FilterConfig c = file.filter;
-  const double rate = rate_hz > 0 ? rate_hz : file.rate_hz;
+  // 0 means the file's rate; anything else is taken as given, so a negative or NaN rate reaches
+  // AtacomFilter::create() as a bad dt_s instead of silently becoming the file's rate
+  const double rate = rate_hz == 0 ? file.rate_hz : rate_hz;
   c.dt_s = 1 / rate;
   if (!file.lambda_c_given) c.atacom.lambda_c = rate;  // the reference default 1/dt
   c.v_max.resize(model.dof());
@@ -147,6 +151,52 @@ FilterConfig makeConfig(const FilterFile& file, const RobotModel& model, double 
     c.a_max[j] = a > 0 ? std::min(a, file.deceleration_radps2) : file.deceleration_radps2;
   }
   return c;
+}
+
+namespace {
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+}  // namespace
+
+Diagnostics validate(const FilterConfig& c, int dof) {
+  Diagnostics errors;
+  auto fail = [&](const char* key, const std::string& message) { errors.push_back({"", 0, 0, key, message}); };
+  auto positive = [&](const char* key, double v) {
+    if (!(std::isfinite(v) && v > 0)) fail(key, "must be finite and > 0, got " + number(v));
+  };
+  positive("dt_s", c.dt_s);
+  const auto slack = static_cast<int>(c.atacom.slack);
+  if (slack < static_cast<int>(SlackFunction::kExp) || slack > static_cast<int>(SlackFunction::kSoftCorner))
+    fail("atacom.slack", "unknown slack function " + std::to_string(slack));
+  // τ < 1: the slack derivative is clipped to [τ, 1/τ] (and soft-corner's 1/τ - 1 must stay > 0)
+  if (!(c.atacom.tau > 0 && c.atacom.tau < 1)) fail("atacom.tau", "must be in (0, 1), got " + number(c.atacom.tau));
+  positive("atacom.slack_velocity", c.atacom.slack_velocity);
+  positive("atacom.lambda_c", c.atacom.lambda_c);
+  positive("beta_joint", c.beta_joint);
+  positive("beta_scene", c.beta_scene);
+  positive("beta_self", c.beta_self);
+  positive("beta_point", c.beta_point);
+  // γ = 1 would let a row close its whole distance in one step (bound max(k, 0))
+  if (!(c.guard_gamma >= 0 && c.guard_gamma < 1)) fail("guard_gamma", "must be in [0, 1), got " + number(c.guard_gamma));
+  if (!(std::isfinite(c.guard_curvature) && c.guard_curvature >= 0))
+    fail("guard_curvature", "must be finite and >= 0, got " + number(c.guard_curvature));
+  positive("stale_after_s", c.stale_after_s);
+  auto perJoint = [&](const char* key, const Eigen::VectorXd& v, const char* unit) {
+    if (v.size() == 0) return;
+    if (v.size() != dof) {
+      fail(key, "has " + std::to_string(v.size()) + " entries, the robot has " + std::to_string(dof) + " joints");
+      return;
+    }
+    for (Eigen::Index j = 0; j < v.size(); ++j)
+      if (!(std::isfinite(v[j]) && v[j] > 0))
+        fail(key, "entry " + std::to_string(j) + " is " + number(v[j]) + " " + unit + ", must be finite and > 0");
+  };
+  perJoint("v_max", c.v_max, "rad/s");
+  perJoint("a_max", c.a_max, "rad/s^2");
+  return errors;
 }
 
 }  // namespace tangent::constraints

@@ -54,11 +54,15 @@ RunnerStep PolicyRunner::step(const Eigen::Ref<const Eigen::VectorXd>& q, double
     current_ = pending_;
     pending_ = -1;
   }
+  StepTimes times;
+  times.now_s = now_s;
+  times.state_time_s = state_time_s;
   if (current_ < 0) {
     // nothing to execute yet: brake as for a stale action (the filter still enforces the rows)
     action_.setZero();
     dq_policy_.setZero();
-    out.filter = filter_.step(q, dq_policy_, now_s, now_s - filter_.config().stale_after_s - 1, state_time_s, dq_safe);
+    times.action_time_s = now_s - filter_.config().stale_after_s - 1;
+    out.filter = filter_.step(q, dq_policy_, times, dq_safe);
     return out;
   }
   const Chunk& c = chunks_[current_];
@@ -91,7 +95,7 @@ RunnerStep PolicyRunner::step(const Eigen::Ref<const Eigen::VectorXd>& q, double
   out.action = i;
   // the chunk counts as issued now while its window lasts, then ages from the window's end
   const double window_end = c.t + window / config_.policy_rate_hz;
-  const double action_time = std::min(now_s, window_end);
+  times.action_time_s = std::min(now_s, window_end);
   if (cartesian_) {
     if (!cartesian_->map(q, action_, dq_policy_)) {
       out.filter = filter_.reject(dq_safe);
@@ -100,7 +104,7 @@ RunnerStep PolicyRunner::step(const Eigen::Ref<const Eigen::VectorXd>& q, double
   } else {
     dq_policy_ = action_;
   }
-  out.filter = filter_.step(q, dq_policy_, now_s, action_time, state_time_s, dq_safe);
+  out.filter = filter_.step(q, dq_policy_, times, dq_safe);
   return out;
 }
 

@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <set>
 
-#include "tangent/constraints/detail/yaml_reader.hpp"
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_reader.hpp"
+#include "tangent/core/yaml_writer.hpp"
 
 namespace tangent::constraints {
 

@@ -11,7 +11,7 @@
 #include <set>
 #include <sstream>
 
-#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/core/yaml_reader.hpp"
 
 namespace tangent::constraints {
 namespace {

@@ -136,6 +136,8 @@ Result<RowSet> RowSet::build(const RobotModel& model, const SphereCover& cover, 
     rs.info_.push_back(info);
   }
   for (const auto& link : model.links()) rs.link_names_.push_back(link.name);
+  rs.velocity_limits_.resize(n);
+  for (int j = 0; j < n; ++j) rs.velocity_limits_[j] = model.limits()[static_cast<std::size_t>(j)].velocity;
   rs.x_.assign(rs.spheres_.size(), Eigen::Vector3d::Zero());
   rs.J_x_.assign(rs.spheres_.size(), Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n));
   rs.J_point_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n);
@@ -206,7 +208,7 @@ void RowSet::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eig
       const double sd = boxSignedDistance(x, box.center_m, box.R_base_box, box.size_m, &grad);
       k[row] = sp.radius_m + margin - sd;
       J.row(row).noalias() = -grad.transpose() * J_x_[static_cast<std::size_t>(s)];
-      // moving box: dk/dt = ∇sd . (v + ω × (x - c)) (atacom.md §4)
+      // moving box: dk/dt = ∇sd . (v + ω × (x - c)) (constraints/README.md#oriented-boxes)
       psi[row] = grad.dot(box.velocity_mps + box.angular_velocity_radps.cross(x - box.center_m));
       ++row;
     }

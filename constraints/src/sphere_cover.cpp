@@ -2,8 +2,8 @@
 
 #include <set>
 
-#include "tangent/constraints/detail/yaml_reader.hpp"
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_reader.hpp"
+#include "tangent/core/yaml_writer.hpp"
 
 namespace tangent::constraints {
 

@@ -13,7 +13,8 @@
 #include <mutex>
 #include <thread>
 
-#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/core/parallel_for.hpp"
+#include "tangent/core/yaml_reader.hpp"
 #include <random>
 
 namespace tangent::constraints {
@@ -473,24 +474,18 @@ Result<RobotFit> fitRobot(const RobotModel& model, const SphereFitOptions& optio
   // links are independent: fit them on all cores; each result depends only on its own link,
   // so the output is the same whatever the scheduling
   {
-    std::atomic<std::size_t> next_link{0}, done{0};
+    std::atomic<std::size_t> done{0};
     std::mutex progress_mutex;
-    auto worker = [&] {
-      for (std::size_t l = next_link++; l < selected.size(); l = next_link++) {
-        candidates[l] = fitMeshSeries(meshes[l], max_k, options.max_edge_m);
-        for (const auto& spheres : candidates[l]) volume[l].push_back(unionVolume(spheres, options.voxel_m));
-        if (options.progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          options.progress(static_cast<int>(done++), static_cast<int>(selected.size()),
-                           model.links()[static_cast<std::size_t>(selected[l])].name);
-        }
-      }
-    };
     const unsigned threads = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), 8));
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    parallelFor(selected.size(), static_cast<int>(threads), [&](std::size_t l) {
+      candidates[l] = fitMeshSeries(meshes[l], max_k, options.max_edge_m);
+      for (const auto& spheres : candidates[l]) volume[l].push_back(unionVolume(spheres, options.voxel_m));
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(static_cast<int>(done++), static_cast<int>(selected.size()),
+                         model.links()[static_cast<std::size_t>(selected[l])].name);
+      }
+    });
   }
   std::vector<int> chosen(selected.size(), 1);  // counts, index chosen-1 into candidates
   // best volume so far for each link with up to `c` spheres (a larger count may fit worse)

@@ -4,7 +4,7 @@
 
 #include <set>
 
-#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/core/yaml_reader.hpp"
 
 namespace tangent::constraints {
 

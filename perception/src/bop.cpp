@@ -9,7 +9,7 @@
 #include <set>
 #include <utility>
 
-#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/core/yaml_reader.hpp"
 #include "tangent/perception/images.hpp"
 
 namespace tangent::perception {

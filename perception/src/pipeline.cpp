@@ -1,5 +1,7 @@
 #include "tangent/perception/pipeline.hpp"
 
+#include "tangent/core/parallel_for.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -242,42 +244,6 @@ class WindowMedian {
   std::vector<float> values_;                 // side_ slots of stride_ floats
   std::vector<Column> columns_;               // by slot
 };
-
-// task(i) for every i in [0, count), on up to `threads` threads (0: one per core), the calling
-// thread included. Tasks write only their own outputs, so the result does not depend on the
-// thread count or on which thread ran what. The first exception a task throws is rethrown here,
-// after every thread has finished; a thread that cannot be started leaves its share to the others.
-void parallelFor(std::size_t count, int threads, const std::function<void(std::size_t)>& task) {
-  std::size_t workers = threads > 0 ? static_cast<std::size_t>(threads) : std::thread::hardware_concurrency();
-  workers = std::min(std::max<std::size_t>(workers, 1), count);
-  if (workers <= 1) {
-    for (std::size_t i = 0; i < count; ++i) task(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::atomic<bool> failed{false};
-  const auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < count;) {
-      try {
-        task(i);
-      } catch (...) {
-        if (!failed.exchange(true)) error = std::current_exception();
-        next = count;  // no new tasks
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(workers - 1);
-  try {
-    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
-  } catch (const std::system_error&) {
-    // fewer threads than asked for: the ones running share all tasks
-  }
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
 
 std::string objectName(const SceneDescription& scene, std::uint32_t id) {
   if (const SceneObject* o = scene.findObject(id); o && !o->name.empty()) return o->name;
@@ -730,7 +696,7 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
   }
   result.times.boxes_ms = msSince(t0);
 
-  // mask ids the scene does not declare are obstacles (formats.md), but when the scene declares
+  // mask ids the scene does not declare are obstacles (perception/README.md#objects), but when the scene declares
   // its objects such an id is usually a mislabelled mask: say so
   if (!scene.objects.empty()) {
     for (const auto& c : result.clouds)

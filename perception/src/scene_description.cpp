@@ -4,9 +4,9 @@
 #include <set>
 
 #include "tangent/calib/camera_io.hpp"
-#include "tangent/constraints/detail/yaml_reader.hpp"
-#include "tangent/constraints/detail/yaml_writer.hpp"
-#include "tangent/perception/detail/distortion_yaml.hpp"
+#include "tangent/core/yaml_reader.hpp"
+#include "tangent/core/yaml_writer.hpp"
+#include "detail/scene_yaml.hpp"
 
 namespace tangent::perception {
 namespace {
@@ -30,11 +30,11 @@ std::optional<SceneCamera> readCamera(YamlReader& r, const YamlNode& n, const st
       cam.intrinsics_file = *path;
       const fs::path full = fs::path(*path).is_absolute() ? fs::path(*path) : fs::path(root_dir) / *path;
       const auto loaded = calib::readIntrinsics(full.lexically_normal().string());
-      if (const auto* err = std::get_if<calib::FileError>(&loaded)) {
-        r.error(file, "cannot use intrinsics file: " + err->str());
+      if (!loaded) {
+        for (const Diagnostic& err : loaded.errors()) r.error(file, "cannot use intrinsics file: " + err.str());
       } else {
         const std::string name = cam.model.name;
-        cam.model = std::get<calib::CameraModel>(loaded);
+        cam.model = *loaded;
         cam.model.name = name;
         cam.model.T_base_camera.setIdentity();
         // sizes given beside a file must agree with it
@@ -79,35 +79,7 @@ std::optional<SceneObject> readObject(YamlReader& r, const YamlNode& n) {
   if (!r.expectMap(n)) return std::nullopt;
   const std::size_t before = r.errorCount();
   SceneObject o;
-  const YamlNode id = r.required(n, "id");
-  if (auto v = r.integer(id)) {
-    if (*v < 1 || *v > 65535) {
-      r.error(id, "must be between 1 and 65535 (0 is the background), got " + std::to_string(*v));
-    } else {
-      o.id = *v;
-    }
-  }
-  if (auto name = r.optional(n, "name"); name.present()) {
-    if (auto v = r.string(name)) o.name = *v;
-  } else {
-    o.name = "obj_" + std::to_string(o.id);
-  }
-  if (auto role = r.optional(n, "role"); role.present()) {
-    if (auto v = r.string(role)) {
-      if (*v == "obstacle") {
-        o.role = ObjectRole::kObstacle;
-      } else if (*v == "target") {
-        o.role = ObjectRole::kTarget;
-      } else if (*v == "ignore") {
-        o.role = ObjectRole::kIgnore;
-      } else {
-        r.error(role, "unknown role '" + *v + "' (expected obstacle, target or ignore)");
-      }
-    }
-  }
-  if (auto m = r.optional(n, "margin"); m.present()) {
-    if (auto v = r.nonNegative(m)) o.margin_m = *v;
-  }
+  readSceneObjectKeys(r, n, &o);
   if (r.errorCount() != before) return std::nullopt;
   return o;
 }

@@ -10,6 +10,7 @@
 #include "../common/dense_atacom.hpp"
 #include "../common/scenarios.hpp"
 #include "tangent/constraints/filter_config.hpp"
+#include "../common/seeded_random.hpp"
 
 namespace {
 
@@ -40,9 +41,9 @@ Problem& problem(const std::string& name) {
     Eigen::VectorXd q;
     randomSafeStart(set, p.robot.model, rng, 0.0, &q);
     p.qs.push_back(q);
-    p.actions.push_back(Eigen::VectorXd::Random(p.robot.model.dof()));
+    p.actions.push_back(tangent::testing::uniformVector(rng, p.robot.model.dof()));
   }
-  p.filter = std::make_unique<AtacomFilter>(set, makeConfig(file, p.robot.model));
+  p.filter = std::make_unique<AtacomFilter>(AtacomFilter::create(set, makeConfig(file, p.robot.model)).value());
   return cache.emplace(name, std::move(p)).first->second;
 }
 

@@ -12,14 +12,15 @@ namespace {
 
 using ::testing::HasSubstr;
 
-BoardSpec ok(const std::variant<BoardSpec, FileError>& r) {
-  if (const auto* e = std::get_if<FileError>(&r)) ADD_FAILURE() << e->str();
-  return std::holds_alternative<BoardSpec>(r) ? std::get<BoardSpec>(r) : BoardSpec{};
+BoardSpec ok(const Result<BoardSpec>& r) {
+  if (!r) ADD_FAILURE() << r.message();
+  return r ? *r : BoardSpec{};
 }
 
-FileError bad(const std::variant<BoardSpec, FileError>& r) {
-  if (std::holds_alternative<BoardSpec>(r)) ADD_FAILURE() << "accepted";
-  return std::holds_alternative<FileError>(r) ? std::get<FileError>(r) : FileError{};
+// the first problem found (the reader reports in document order)
+Diagnostic bad(const Result<BoardSpec>& r) {
+  if (r) ADD_FAILURE() << "accepted";
+  return r ? Diagnostic{} : r.error();
 }
 
 TEST(Board, SpecRoundTrips) {
@@ -59,11 +60,20 @@ TEST(Board, BadSpecsNameLineAndKey) {
       {head + "type: chessboard\nsquares: [2, 7]\nsquare_size: 0.03\n", "b.yaml:4:10: squares: squares must be between 3"},
       {head + "type: chessboard\nsquares: 9\nsquare_size: 0.03\n", "b.yaml:4:10: squares: expected [squares_x, squares_y]"},
       {head + "type: chessboard\nsquares: [9, 6]\n", "square_size: missing required key"},
-      {"format: tangent/camera\nversion: 1\n", "b.yaml:1:9: format: unknown format (expected 'tangent/board')"},
+      {"format: tangent/camera\nversion: 1\n", "b.yaml:1:9: format: unknown format 'tangent/camera' (expected 'tangent/board')"},
       {head + "type: [", "b.yaml:3:1: YAML syntax error"},
   };
   for (const auto& c : cases) EXPECT_THAT(bad(parseBoardSpec(c.text, "b.yaml")).str(), HasSubstr(c.where)) << c.text;
   EXPECT_THAT(bad(readBoardSpec("/no/board.yaml")).str(), HasSubstr("/no/board.yaml:0:0: cannot open file"));
+}
+
+TEST(Board, EveryProblemIsReportedInOnePass) {
+  const auto r = parseBoardSpec("format: tangent/board\nversion: 1\ntype: hexagons\nsquares: 9\n", "b.yaml");
+  ASSERT_FALSE(r);
+  ASSERT_EQ(r.errors().size(), 3u) << r.message();
+  EXPECT_EQ(r.errors()[0].str(), "b.yaml:3:7: type: unknown board type 'hexagons' (expected charuco or chessboard)");
+  EXPECT_EQ(r.errors()[1].str(), "b.yaml:4:10: squares: expected [squares_x, squares_y]");
+  EXPECT_EQ(r.errors()[2].str(), "b.yaml:1:1: square_size: missing required key");
 }
 
 TEST(Board, CornerIdsFollowOpenCvCharuco) {

@@ -21,18 +21,15 @@ CameraModel sample() {
   return c;
 }
 
-CameraModel ok(const CameraResult& r) {
-  if (const auto* e = std::get_if<FileError>(&r)) ADD_FAILURE() << e->str();
-  static CameraModel empty;
-  const auto* c = std::get_if<CameraModel>(&r);
-  return c ? *c : empty;
+CameraModel ok(const Result<CameraModel>& r) {
+  if (!r) ADD_FAILURE() << r.message();
+  return r ? *r : CameraModel{};
 }
 
-FileError bad(const CameraResult& r) {
-  static FileError none{"", 0, 0, "", "(accepted)"};
-  if (std::holds_alternative<CameraModel>(r)) ADD_FAILURE() << "accepted";
-  const auto* e = std::get_if<FileError>(&r);
-  return e ? *e : none;
+// the first problem found (readers report in document order)
+Diagnostic bad(const Result<CameraModel>& r) {
+  if (r) ADD_FAILURE() << "accepted";
+  return r ? Diagnostic{"", 0, 0, "", "(accepted)"} : r.error();
 }
 
 TEST(CameraIo, EveryFormatRoundTrips) {
@@ -110,14 +107,14 @@ TEST(CameraIo, ReadsTheBundledSamples) {
 
 TEST(CameraIo, MalformedFilesNameLineAndKey) {
   {
-    const FileError e = bad(parseIntrinsics(
+    const Diagnostic e = bad(parseIntrinsics(
         "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0]\n",
         "ros.yaml"));
     EXPECT_EQ(e.line, 6);
     EXPECT_EQ(e.key, "camera_matrix.data");
   }
   {
-    const FileError e = bad(parseIntrinsics(
+    const Diagnostic e = bad(parseIntrinsics(
         "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n"
         "distortion_model: omni\n",
         "ros.yaml"));
@@ -125,7 +122,7 @@ TEST(CameraIo, MalformedFilesNameLineAndKey) {
     EXPECT_THAT(e.message, HasSubstr("unsupported distortion model 'omni'"));
   }
   {  // an equidistant (fisheye) camera_info with plumb-bob's five coefficients
-    const FileError e = bad(parseIntrinsics(
+    const Diagnostic e = bad(parseIntrinsics(
         "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n"
         "distortion_model: equidistant\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [0.1, 0, 0, 0, 0]\n",
         "ros.yaml"));
@@ -134,7 +131,7 @@ TEST(CameraIo, MalformedFilesNameLineAndKey) {
     EXPECT_THAT(e.message, HasSubstr("4 coefficients k1, k2, k3, k4, got 5"));
   }
   {
-    const FileError e = bad(parseIntrinsics(
+    const Diagnostic e = bad(parseIntrinsics(
         "format: tangent/camera\nversion: 1\nwidth: 640\nheight: 480\nK: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n"
         "distortion:\n  model: fisheye\n  coeffs: [0.1, 0.2, 0.3]\n",
         "ours.yaml"));
@@ -142,7 +139,7 @@ TEST(CameraIo, MalformedFilesNameLineAndKey) {
     EXPECT_EQ(e.key, "distortion.coeffs");
   }
   {
-    const FileError e = bad(parseIntrinsics(
+    const Diagnostic e = bad(parseIntrinsics(
         "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n"
         "   cols: 3\n   dt: d\n   data: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n"
         "distortion_coefficients: !!opencv-matrix\n   rows: 8\n   cols: 1\n   dt: d\n"
@@ -152,20 +149,50 @@ TEST(CameraIo, MalformedFilesNameLineAndKey) {
     EXPECT_THAT(e.message, HasSubstr("only plumb_bob"));
   }
   {
-    const FileError e = bad(parseIntrinsics(
+    const Diagnostic e = bad(parseIntrinsics(
         "format: tangent/camera\nversion: 1\nwidth: 640\nheight: 480\nK: [600, 0, 320, 0, .nan, 240, 0, 0, 1]\n",
         "ours.yaml"));
     EXPECT_EQ(e.line, 5);
     EXPECT_EQ(e.key, "K[4]");
   }
   {
-    const FileError e = bad(parseIntrinsics("image_height: 480\n", "none.yaml"));
+    const Diagnostic e = bad(parseIntrinsics("image_height: 480\n", "none.yaml"));
     EXPECT_EQ(e.key, "camera_matrix");
   }
   {
-    const FileError e = bad(readIntrinsics("/no/such/camera.yaml"));
+    const Diagnostic e = bad(readIntrinsics("/no/such/camera.yaml"));
     EXPECT_THAT(e.str(), HasSubstr("/no/such/camera.yaml:0:0: cannot open file"));
   }
+}
+
+// the tangent/camera header is checked by the core reader, as for every other tangent/ format
+TEST(CameraIo, TheHeaderIsTheCoresCheck) {
+  const std::string body = "width: 640\nheight: 480\nK: [600, 0, 320, 0, 600, 240, 0, 0, 1]\n";
+  EXPECT_EQ(bad(parseIntrinsics("format: tangent/camera\nversion: 2\n" + body, "c.yaml")).str(),
+            "c.yaml:2:10: version: unsupported version 2 (this build reads tangent/camera version 1)");
+  EXPECT_EQ(bad(parseIntrinsics("format: tangent/board\nversion: 1\n" + body, "c.yaml")).str(),
+            "c.yaml:1:9: format: unknown format 'tangent/board' (expected 'tangent/camera')");
+  EXPECT_EQ(bad(parseIntrinsics("format: tangent/camera\n" + body, "c.yaml")).str(),
+            "c.yaml:1:1: version: missing required key");
+}
+
+TEST(CameraIo, EveryProblemIsReportedInOnePass) {
+  const auto ours = parseIntrinsics(
+      "format: tangent/camera\nversion: 1\nwidth: 0\nheight: 480\nK: [600, 0, 320, 0, 600, 240, 0, 0]\n"
+      "distortion: {model: plumb_bob, coeffs: [0.1, 0.2, 0.3]}\n",
+      "ours.yaml");
+  ASSERT_FALSE(ours);
+  ASSERT_EQ(ours.errors().size(), 3u) << ours.message();
+  EXPECT_EQ(ours.errors()[0].str(), "ours.yaml:3:8: width: expected a positive integer (at most 1000000), got 0");
+  EXPECT_EQ(ours.errors()[1].str(), "ours.yaml:5:4: K: expected 9 numbers, got 8");
+  EXPECT_EQ(ours.errors()[2].str(), "ours.yaml:6:40: distortion.coeffs: expected 4, 5, 8, 12 or 14 coefficients, got 3");
+  const auto ros = parseIntrinsics(
+      "image_width: 640\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [600, 0, 320, 0, 600, 240, 0, 0, x]\n",
+      "ros.yaml");
+  ASSERT_FALSE(ros);
+  ASSERT_EQ(ros.errors().size(), 2u) << ros.message();
+  EXPECT_EQ(ros.errors()[0].str(), "ros.yaml:1:1: image_height: missing required key");
+  EXPECT_EQ(ros.errors()[1].str(), "ros.yaml:5:42: camera_matrix.data[8]: expected a number, got 'x'");
 }
 
 }  // namespace

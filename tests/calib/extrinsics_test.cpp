@@ -53,8 +53,8 @@ TEST(Extrinsics, ThreeCamerasWithinTwoMillimetresAndAFifthOfADegree) {
     EXPECT_GE(ok, 10) << v.name;
   }
   auto r = calibrateExtrinsics(board, views, 0);
-  ASSERT_TRUE(std::holds_alternative<ExtrinsicsResult>(r)) << std::get<std::string>(r);
-  const auto& e = std::get<ExtrinsicsResult>(r);
+  ASSERT_TRUE(r) << r.message();
+  const auto& e = *r;
   for (int c = 1; c < 3; ++c) {
     const Eigen::Isometry3d truth = s.T_base_camera[0].inverse() * s.T_base_camera[static_cast<std::size_t>(c)];
     const double rot = rotationDifferenceDeg(truth, e.T_reference_camera[static_cast<std::size_t>(c)]);
@@ -74,8 +74,10 @@ TEST(Extrinsics, ACameraThatNeverSharesAViewIsNamed) {
   auto views = renderViews(s, board, {testing::trueCamera(), testing::trueCamera()});
   for (auto& d : views[1].detections) d.ok = false;
   auto r = calibrateExtrinsics(board, views, 0);
-  ASSERT_TRUE(std::holds_alternative<std::string>(r));
-  EXPECT_EQ(std::get<std::string>(r),
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().file, "");
+  EXPECT_EQ(r.error().line, 0);
+  EXPECT_EQ(r.error().str(),
             "camera cam1 sees the board together with the other cameras in 0 frames; need at least 3 (linked to the "
             "reference cam0)");
 }
@@ -88,8 +90,8 @@ TEST(Extrinsics, FramesMustBeSimultaneous) {
   views[0].detections.resize(3);
   views[1].detections.resize(2);
   auto r = calibrateExtrinsics(testing::charuco(), views, 0);
-  ASSERT_TRUE(std::holds_alternative<std::string>(r));
-  EXPECT_THAT(std::get<std::string>(r), HasSubstr("camera b has 2 frames, camera a has 3"));
+  ASSERT_FALSE(r);
+  EXPECT_THAT(r.error().str(), HasSubstr("camera b has 2 frames, camera a has 3"));
 }
 
 }  // namespace

@@ -17,6 +17,13 @@ namespace {
 
 using ::testing::HasSubstr;
 
+// a solver failure is about no file: Diagnostic::str() is then just the message
+void expectNoLocation(const Diagnostic& d) {
+  EXPECT_EQ(d.file, "");
+  EXPECT_EQ(d.line, 0);
+  EXPECT_EQ(d.column, 0);
+}
+
 struct Views {
   HandEyeScene scene;
   std::vector<Eigen::Isometry3d> T_camera_board;  // measured: detection + PnP on rendered images
@@ -52,8 +59,8 @@ const Views& rendered(HandEyeSetup setup) {
 HandEyeResult solved(HandEyeSetup setup, const std::vector<Eigen::Isometry3d>& T_base_gripper,
                      const std::vector<Eigen::Isometry3d>& T_camera_board, HandEyeMethod method) {
   auto r = solveHandEye(setup, T_base_gripper, T_camera_board, method);
-  if (auto* e = std::get_if<std::string>(&r)) ADD_FAILURE() << toString(method) << ": " << *e;
-  return std::holds_alternative<HandEyeResult>(r) ? std::get<HandEyeResult>(r) : HandEyeResult{};
+  if (!r) ADD_FAILURE() << toString(method) << ": " << r.message();
+  return r ? *r : HandEyeResult{};
 }
 
 class EveryMethod : public ::testing::TestWithParam<std::tuple<HandEyeSetup, HandEyeMethod>> {};
@@ -125,8 +132,9 @@ TEST(HandEye, PureTranslationsAreRefused) {
     board.push_back(T);
   }
   auto r = solveHandEye(HandEyeSetup::kEyeInHand, gripper, board, HandEyeMethod::kTsai);
-  ASSERT_TRUE(std::holds_alternative<std::string>(r));
-  EXPECT_THAT(std::get<std::string>(r), HasSubstr("degenerate robot motion: the gripper barely rotates"));
+  ASSERT_FALSE(r);
+  expectNoLocation(r.error());
+  EXPECT_THAT(r.error().str(), HasSubstr("degenerate robot motion: the gripper barely rotates"));
 }
 
 TEST(HandEye, RotationsAboutOneAxisAreRefused) {
@@ -140,8 +148,8 @@ TEST(HandEye, RotationsAboutOneAxisAreRefused) {
   }
   for (auto setup : {HandEyeSetup::kEyeInHand, HandEyeSetup::kEyeToHand}) {
     auto r = solveHandEye(setup, gripper, board, HandEyeMethod::kPark);
-    ASSERT_TRUE(std::holds_alternative<std::string>(r));
-    EXPECT_THAT(std::get<std::string>(r), HasSubstr("about the same axis"));
+    ASSERT_FALSE(r);
+    EXPECT_THAT(r.error().str(), HasSubstr("about the same axis"));
   }
 }
 
@@ -150,11 +158,12 @@ TEST(HandEye, TooFewOrUnpairedViewsAreRefused) {
   const HandEyeScene s = makeHandEyeScene(testing::charuco(), testing::trueCamera(), true, 4, rng);
   auto two = solveHandEye(HandEyeSetup::kEyeInHand, {s.T_base_gripper[0], s.T_base_gripper[1]},
                           {s.T_camera_board[0], s.T_camera_board[1]}, HandEyeMethod::kPark);
-  ASSERT_TRUE(std::holds_alternative<std::string>(two));
-  EXPECT_EQ(std::get<std::string>(two), "need at least 3 usable views with robot poses, found 2");
+  ASSERT_FALSE(two);
+  expectNoLocation(two.error());
+  EXPECT_EQ(two.error().str(), "need at least 3 usable views with robot poses, found 2");
   auto unpaired = solveHandEye(HandEyeSetup::kEyeInHand, s.T_base_gripper, {s.T_camera_board[0]}, HandEyeMethod::kPark);
-  ASSERT_TRUE(std::holds_alternative<std::string>(unpaired));
-  EXPECT_THAT(std::get<std::string>(unpaired), HasSubstr("do not pair up"));
+  ASSERT_FALSE(unpaired);
+  EXPECT_THAT(unpaired.error().str(), HasSubstr("do not pair up"));
 }
 
 TEST(HandEye, NonFinitePosesAreRefused) {
@@ -162,8 +171,9 @@ TEST(HandEye, NonFinitePosesAreRefused) {
   HandEyeScene s = makeHandEyeScene(testing::charuco(), testing::trueCamera(), true, 5, rng);
   s.T_base_gripper[2].translation().x() = std::nan("");
   auto r = solveHandEye(HandEyeSetup::kEyeInHand, s.T_base_gripper, s.T_camera_board, HandEyeMethod::kPark);
-  ASSERT_TRUE(std::holds_alternative<std::string>(r));
-  EXPECT_EQ(std::get<std::string>(r), "view 2 has a non-finite pose");
+  ASSERT_FALSE(r);
+  expectNoLocation(r.error());
+  EXPECT_EQ(r.error().str(), "view 2 has a non-finite pose");
 }
 
 TEST(HandEye, MethodNamesRoundTrip) {
@@ -187,18 +197,33 @@ TEST(HandEye, ResultFileRoundTripsAndRejectsBadInput) {
   EXPECT_THAT(text, HasSubstr("T_base_camera: [["));
   EXPECT_THAT(text, HasSubstr("T_gripper_board: [["));
   auto back = parseHandEye(text, "h.yaml");
-  ASSERT_TRUE(std::holds_alternative<HandEyeCalibration>(back)) << std::get<FileError>(back).str();
-  const auto& b = std::get<HandEyeCalibration>(back);
+  ASSERT_TRUE(back) << back.message();
+  const auto& b = *back;
   EXPECT_EQ(b.setup, HandEyeSetup::kEyeToHand);
   EXPECT_EQ(b.method, HandEyeMethod::kShah);
   EXPECT_TRUE(b.X.isApprox(c.X, 1e-15));
   EXPECT_EQ(b.views, 14);
   auto wrong = parseHandEye("format: tangent/handeye\nversion: 1\nsetup: eye-in-hand\nT_base_camera: [[1]]\n", "h.yaml");
-  ASSERT_TRUE(std::holds_alternative<FileError>(wrong));
-  EXPECT_EQ(std::get<FileError>(wrong).str(), "h.yaml:1:1: T_gripper_camera: missing required key");
+  ASSERT_FALSE(wrong);
+  // every problem, in document order: both transforms of the eye-in-hand setup are missing
+  ASSERT_EQ(wrong.errors().size(), 2u) << wrong.message();
+  EXPECT_EQ(wrong.errors()[0].str(), "h.yaml:1:1: T_gripper_camera: missing required key");
+  EXPECT_EQ(wrong.errors()[1].str(), "h.yaml:1:1: T_base_board: missing required key");
   auto setup = parseHandEye("format: tangent/handeye\nversion: 1\nsetup: on-the-wall\n", "h.yaml");
-  ASSERT_TRUE(std::holds_alternative<FileError>(setup));
-  EXPECT_THAT(std::get<FileError>(setup).str(), HasSubstr("h.yaml:3:8: setup: unknown setup 'on-the-wall'"));
+  ASSERT_FALSE(setup);
+  EXPECT_THAT(setup.error().str(), HasSubstr("h.yaml:3:8: setup: unknown setup 'on-the-wall'"));
+  auto version = parseHandEye("format: tangent/handeye\nversion: 3\nsetup: eye-in-hand\n", "h.yaml");
+  ASSERT_FALSE(version);
+  EXPECT_EQ(version.error().str(), "h.yaml:2:10: version: unsupported version 3 (this build reads tangent/handeye version 1)");
+  auto rotation = parseHandEye(
+      "format: tangent/handeye\nversion: 1\nsetup: eye-to-hand\n"
+      "T_base_camera: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, -1, 0], [0, 0, 0, 1]]\n"
+      "T_gripper_board: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\nviews: 0\n",
+      "h.yaml");
+  ASSERT_FALSE(rotation);
+  ASSERT_EQ(rotation.errors().size(), 2u) << rotation.message();
+  EXPECT_EQ(rotation.errors()[0].str(), "h.yaml:4:16: T_base_camera: not a rotation: det = -1 (must be +1)");
+  EXPECT_EQ(rotation.errors()[1].str(), "h.yaml:6:8: views: expected a positive integer (at most 1000000), got 0");
 }
 
 }  // namespace

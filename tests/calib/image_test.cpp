@@ -23,51 +23,57 @@ TEST(Image, PngRoundTripsGreyAndReadsColourAsGrey) {
   const fs::path dir = scratch("png");
   Image8 grey(5, 3, 1);
   for (std::size_t i = 0; i < grey.pixels.size(); ++i) grey.pixels[i] = static_cast<std::uint8_t>(i * 17);
-  ASSERT_EQ(writePng((dir / "g.png").string(), grey), "");
+  ASSERT_TRUE(writePng((dir / "g.png").string(), grey).empty());
   auto back = readGrayImage((dir / "g.png").string());
-  ASSERT_TRUE(std::holds_alternative<Image8>(back));
-  EXPECT_EQ(std::get<Image8>(back).pixels, grey.pixels);
+  ASSERT_TRUE(back) << back.message();
+  EXPECT_EQ(back->pixels, grey.pixels);
   Image8 rgb(2, 1, 3);
   rgb.at(0, 0, 0) = 255;  // pure red
-  ASSERT_EQ(writePng((dir / "c.png").string(), rgb), "");
+  ASSERT_TRUE(writePng((dir / "c.png").string(), rgb).empty());
   auto red = readGrayImage((dir / "c.png").string());
-  ASSERT_TRUE(std::holds_alternative<Image8>(red));
-  EXPECT_EQ(std::get<Image8>(red).at(0, 0), 76);  // 0.299 * 255, OpenCV's grey
+  ASSERT_TRUE(red) << red.message();
+  EXPECT_EQ(red->at(0, 0), 76);  // 0.299 * 255, OpenCV's grey
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().extension(), ".png");  // no temp files left
 }
 
 TEST(Image, FailuresNameTheFile) {
   const fs::path dir = scratch("fail");
-  EXPECT_THAT(writePng((dir / "missing" / "x.png").string(), Image8(2, 2, 1)), HasSubstr("folder does not exist"));
+  const Diagnostics not_written = writePng((dir / "missing" / "x.png").string(), Image8(2, 2, 1));
+  ASSERT_EQ(not_written.size(), 1u);
+  EXPECT_THAT(not_written[0].str(), HasSubstr("x.png:0:0: folder does not exist"));
+  EXPECT_THAT(joinDiagnostics(writePng((dir / "e.png").string(), Image8())), HasSubstr("e.png:0:0: empty image"));
   EXPECT_FALSE(fs::exists(dir / "missing"));
   std::ofstream(dir / "bad.png") << "not a png";
   auto bad = readGrayImage((dir / "bad.png").string());
-  ASSERT_TRUE(std::holds_alternative<FileError>(bad));
-  EXPECT_THAT(std::get<FileError>(bad).str(), HasSubstr("bad.png:0:0: cannot decode image"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error().str(), HasSubstr("bad.png:0:0: cannot decode image"));
   auto none = readGrayImage((dir / "none.png").string());
-  ASSERT_TRUE(std::holds_alternative<FileError>(none));
-  EXPECT_THAT(std::get<FileError>(none).str(), HasSubstr("none.png:0:0: image not found"));
+  ASSERT_FALSE(none);
+  EXPECT_THAT(none.error().str(), HasSubstr("none.png:0:0: image not found"));
 }
 
 TEST(Image, ListsImagesSortedAndRefusesEmptyFolders) {
   const fs::path dir = scratch("list");
   auto empty = listImages(dir.string());
-  ASSERT_TRUE(std::holds_alternative<FileError>(empty));
-  EXPECT_THAT(std::get<FileError>(empty).message, HasSubstr("no images"));
+  ASSERT_FALSE(empty);
+  EXPECT_EQ(empty.error().file, dir.string());
+  EXPECT_THAT(empty.error().message, HasSubstr("no images"));
   for (const char* n : {"b.PNG", "a.jpg", "notes.txt"}) std::ofstream(dir / n) << "x";
   auto list = listImages(dir.string());
-  ASSERT_TRUE(std::holds_alternative<std::vector<std::string>>(list));
-  const auto& files = std::get<std::vector<std::string>>(list);
+  ASSERT_TRUE(list) << list.message();
+  const auto& files = *list;
   ASSERT_EQ(files.size(), 2u);
   EXPECT_EQ(fs::path(files[0]).filename(), "a.jpg");
   EXPECT_EQ(fs::path(files[1]).filename(), "b.PNG");
-  EXPECT_TRUE(std::holds_alternative<FileError>(listImages((dir / "nope").string())));
+  const auto nope = listImages((dir / "nope").string());
+  ASSERT_FALSE(nope);
+  EXPECT_THAT(nope.error().str(), HasSubstr("nope:0:0: image folder not found"));
 }
 
 TEST(Image, TextIsReplacedWhole) {
   const fs::path dir = scratch("text");
-  ASSERT_EQ(writeTextAtomic((dir / "t.yaml").string(), "one\n"), "");
-  ASSERT_EQ(writeTextAtomic((dir / "t.yaml").string(), "two\n"), "");
+  ASSERT_TRUE(writeTextAtomic((dir / "t.yaml").string(), "one\n").empty());
+  ASSERT_TRUE(writeTextAtomic((dir / "t.yaml").string(), "two\n").empty());
   std::ifstream in(dir / "t.yaml");
   std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(s, "two\n");

@@ -93,8 +93,8 @@ TEST(Intrinsics, CharucoRecoversKWithinHalfPercentFromNoisyImages) {
   const BoardSpec board = charuco();
   const Rendered r = renderAndDetect(board, 18, 11);
   auto result = calibrateIntrinsics(board, r.detections, IntrinsicsOptions{}, "views");
-  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
-  const auto& cal = std::get<IntrinsicsResult>(result);
+  ASSERT_TRUE(result) << result.message();
+  const auto& cal = *result;
   const CameraModel truth = trueCamera();
   std::printf("charuco: fx %.3f (%.4f%%) fy %.3f (%.4f%%) cx %.3f (%.4f%%) cy %.3f (%.4f%%) rms %.4f px, "
               "true corner error %.4f px\n",
@@ -112,8 +112,8 @@ TEST(Intrinsics, ChessboardRecoversKWithinHalfPercentFromNoisyImages) {
   const BoardSpec board = chessboard();
   const Rendered r = renderAndDetect(board, 16, 12);
   auto result = calibrateIntrinsics(board, r.detections, IntrinsicsOptions{}, "views");
-  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
-  const auto& cal = std::get<IntrinsicsResult>(result);
+  ASSERT_TRUE(result) << result.message();
+  const auto& cal = *result;
   std::printf("chessboard: fx %.3f fy %.3f cx %.3f cy %.3f rms %.4f px, true corner error %.4f px\n", cal.camera.fx(),
               cal.camera.fy(), cal.camera.cx(), cal.camera.cy(), cal.rms_px, r.true_error_rms_px);
   expectWithinHalfPercent(cal.camera);
@@ -137,8 +137,8 @@ TEST(Intrinsics, ReportedRmsMatchesInjectedCornerNoise) {
       views.push_back(d);
     }
     auto result = calibrateIntrinsics(board, views, IntrinsicsOptions{}, "views");
-    ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result));
-    const auto& cal = std::get<IntrinsicsResult>(result);
+    ASSERT_TRUE(result) << result.message();
+    const auto& cal = *result;
     // 2 residuals per point, 9 intrinsics + 6 per view fitted
     const double expected = sigma * std::sqrt(2.0) * std::sqrt(1.0 - (9.0 + 6.0 * 20) / (2.0 * points));
     std::printf("injected %.2f px per axis: reported RMS %.4f px, expected %.4f px\n", sigma, cal.rms_px, expected);
@@ -171,8 +171,8 @@ void expectFisheyeRecovered(const BoardSpec& board, int count, unsigned seed, co
   IntrinsicsOptions options;
   options.model = DistortionModel::kFisheye;
   auto result = calibrateIntrinsics(board, r.detections, options, "views");
-  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(result)) << std::get<FileError>(result).str();
-  const IntrinsicsResult& cal = std::get<IntrinsicsResult>(result);
+  ASSERT_TRUE(result) << result.message();
+  const IntrinsicsResult& cal = *result;
   const CameraModel truth = fisheyeCamera();
   std::printf("%s: fx %.3f (%.4f%%) fy %.3f (%.4f%%) cx %.3f (%.4f%%) cy %.3f (%.4f%%) k %.4f %.4f %.4f %.4f, rms %.4f px, "
               "true corner error %.4f px, worst projection difference to 50 deg %.3f px\n",
@@ -207,28 +207,28 @@ TEST(Intrinsics, FisheyeOptionsThatDoNotApplyAreRefused) {
   o.model = DistortionModel::kFisheye;
   o.fix_tangential = true;
   auto r = calibrateIntrinsics(board, views, o, "views");
-  ASSERT_TRUE(std::holds_alternative<FileError>(r));
-  EXPECT_THAT(std::get<FileError>(r).message, HasSubstr("tangential"));
+  ASSERT_FALSE(r);
+  EXPECT_THAT(r.error().message, HasSubstr("tangential"));
   o.fix_tangential = false;
   o.model = DistortionModel::kNone;
   r = calibrateIntrinsics(board, views, o, "views");
-  ASSERT_TRUE(std::holds_alternative<FileError>(r));
-  EXPECT_THAT(std::get<FileError>(r).message, HasSubstr("distortion model"));
+  ASSERT_FALSE(r);
+  EXPECT_THAT(r.error().message, HasSubstr("distortion model"));
   // exact corners: the fisheye fit reproduces the camera to rounding, with k3 and k4 held at 0
   o.model = DistortionModel::kFisheye;
   o.fix_k3 = true;
   r = calibrateIntrinsics(board, views, o, "views");
-  ASSERT_TRUE(std::holds_alternative<IntrinsicsResult>(r)) << std::get<FileError>(r).str();
-  EXPECT_EQ(std::get<IntrinsicsResult>(r).camera.distortion[2], 0.0);
-  EXPECT_EQ(std::get<IntrinsicsResult>(r).camera.distortion[3], 0.0);
+  ASSERT_TRUE(r) << r.message();
+  EXPECT_EQ(r->camera.distortion[2], 0.0);
+  EXPECT_EQ(r->camera.distortion[3], 0.0);
 }
 
 TEST(Intrinsics, TooFewViewsSaysHowManyAreNeededAndFound) {
   std::vector<BoardDetection> views(6);
   views[0].ok = views[1].ok = true;
   auto r = calibrateIntrinsics(charuco(), views, IntrinsicsOptions{}, "/data/imgs");
-  ASSERT_TRUE(std::holds_alternative<FileError>(r));
-  EXPECT_EQ(std::get<FileError>(r).str(), "/data/imgs:0:0: need at least 5 usable board views, found 2");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().str(), "/data/imgs:0:0: need at least 5 usable board views, found 2");
 }
 
 TEST(Intrinsics, MixedImageSizesAreRefused) {
@@ -250,8 +250,8 @@ TEST(Intrinsics, MixedImageSizesAreRefused) {
   }
   views[3].width = 1280;
   auto r = calibrateIntrinsics(board, views, IntrinsicsOptions{}, "imgs");
-  ASSERT_TRUE(std::holds_alternative<FileError>(r));
-  EXPECT_EQ(std::get<FileError>(r).str(), "v3:0:0: image is 1280x480, the others are 640x480");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().str(), "v3:0:0: image is 1280x480, the others are 640x480");
 }
 
 TEST(Intrinsics, NonFiniteCornersAreRefused) {
@@ -277,8 +277,8 @@ TEST(Intrinsics, NonFiniteCornersAreRefused) {
   views[4].corners_px[7].y() = std::nan("");
   EXPECT_FALSE(boardPose(board, cam, views[4], &T, &rms));
   auto r = calibrateIntrinsics(board, views, IntrinsicsOptions{}, "imgs");
-  ASSERT_TRUE(std::holds_alternative<FileError>(r));
-  EXPECT_EQ(std::get<FileError>(r).str(), "v4:0:0: corner 7 is not finite or has an id outside the board");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().str(), "v4:0:0: corner 7 is not finite or has an id outside the board");
   CameraModel nan_camera = cam;
   nan_camera.K(0, 2) = std::nan("");
   EXPECT_FALSE(boardPose(board, nan_camera, views[0], &T, &rms));

@@ -11,10 +11,11 @@ using ::testing::HasSubstr;
 const std::string kHead = "format: tangent/poses\nversion: 1\nposes:\n";
 const std::string kIdentity = "[[1, 0, 0, 0.5], [0, 1, 0, 0], [0, 0, 1, 0.3], [0, 0, 0, 1]]";
 
+// the first problem found (the reader reports in document order)
 std::string error(const std::string& text) {
   auto r = parsePoses(text, "p.yaml");
-  if (std::holds_alternative<std::vector<RobotPose>>(r)) return "(accepted)";
-  return std::get<FileError>(r).str();
+  if (r) return "(accepted)";
+  return r.error().str();
 }
 
 TEST(Poses, RoundTripKeepsNamesAndPoses) {
@@ -24,8 +25,8 @@ TEST(Poses, RoundTripKeepsNamesAndPoses) {
   a.T_base_gripper.translation() = Eigen::Vector3d(0.4, -0.1, 0.35);
   b.image = "with space.png";
   auto r = parsePoses(writePoses({a, b}), "p.yaml");
-  ASSERT_TRUE(std::holds_alternative<std::vector<RobotPose>>(r)) << std::get<FileError>(r).str();
-  const auto& back = std::get<std::vector<RobotPose>>(r);
+  ASSERT_TRUE(r) << r.message();
+  const auto& back = *r;
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].image, "000.png");
   EXPECT_EQ(back[1].image, "with space.png");
@@ -40,7 +41,7 @@ TEST(Poses, MalformedFilesNameLineAndKey) {
   EXPECT_THAT(error(kHead + "  - image: a.png\n    T_base_gripper: [[1, 0, 0, nan], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n"),
               HasSubstr("p.yaml:5:32: poses[0].T_base_gripper[0][3]: must be a finite number"));
   EXPECT_THAT(error(kHead + "  - image: a.png\n    T_base_gripper: [[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n"),
-              HasSubstr("poses[0].T_base_gripper: rotation block is not a rotation"));
+              HasSubstr("p.yaml:5:21: poses[0].T_base_gripper: not a rotation: max |R^T R - I| = 3"));
   EXPECT_THAT(error(kHead + "  - image: a.png\n    T_base_gripper: " + kIdentity + "\n  - image: a.png\n    T_base_gripper: " +
                     kIdentity + "\n"),
               HasSubstr("p.yaml:6:12: poses[1].image: image 'a.png' is listed twice"));
@@ -49,10 +50,21 @@ TEST(Poses, MalformedFilesNameLineAndKey) {
               HasSubstr("poses[0].image: must be a file name inside the image folder"));
   EXPECT_THAT(error("format: tangent/poses\nversion: 1\nposes: []\n"), HasSubstr("p.yaml:3:8: poses: is empty"));
   EXPECT_THAT(error("format: tangent/poses\nversion: 2\nposes: []\n"), HasSubstr("p.yaml:2:10: version: unsupported version"));
-  EXPECT_THAT(error("just text"), HasSubstr("p.yaml:1:1: expected a YAML map"));
+  EXPECT_THAT(error("just text"), HasSubstr("p.yaml:1:1: the document must be a map, got 'just text'"));
   auto missing = readPoses("/no/poses.yaml");
-  ASSERT_TRUE(std::holds_alternative<FileError>(missing));
-  EXPECT_THAT(std::get<FileError>(missing).str(), HasSubstr("/no/poses.yaml:0:0: cannot open file"));
+  ASSERT_FALSE(missing);
+  EXPECT_THAT(missing.error().str(), HasSubstr("/no/poses.yaml:0:0: cannot open file"));
+}
+
+TEST(Poses, EveryProblemIsReportedInOnePass) {
+  const auto r = parsePoses(kHead + "  - image: a.png\n    T_base_gripper: [[1, 0, 0, nan], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n" +
+                                "  - T_base_gripper: " + kIdentity + "\n  - 7\n",
+                            "p.yaml");
+  ASSERT_FALSE(r);
+  ASSERT_EQ(r.errors().size(), 3u) << r.message();
+  EXPECT_EQ(r.errors()[0].str(), "p.yaml:5:32: poses[0].T_base_gripper[0][3]: must be a finite number, got 'nan'");
+  EXPECT_EQ(r.errors()[1].str(), "p.yaml:6:5: poses[1].image: missing required key");
+  EXPECT_EQ(r.errors()[2].str(), "p.yaml:7:5: poses[2]: expected {image: NAME, T_base_gripper: 4x4}");
 }
 
 }  // namespace

@@ -4,7 +4,8 @@ tangent_add_test(calib_tests
   SOURCES
     calib/camera_model_test.cpp calib/camera_io_test.cpp
     calib/image_test.cpp calib/board_test.cpp calib/synthetic_test.cpp calib/detection_test.cpp
-    calib/intrinsics_test.cpp calib/poses_test.cpp calib/handeye_test.cpp calib/extrinsics_test.cpp
+    calib/intrinsics_test.cpp calib/poses_test.cpp calib/pose_math_test.cpp calib/handeye_test.cpp
+    calib/extrinsics_test.cpp
   LIBS tangent::calib opencv_core opencv_calib3d opencv_aruco
   LABELS calib)
 target_include_directories(calib_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/calib)
@@ -102,6 +103,9 @@ calib_cli_refuses(handeye_ambiguous_chessboard
   "^tangent: error: [^\n]*chessboard_8x6_corners.yaml:0:0: squares: a chessboard with 8 x 6 inner corners looks the same turned by 180 degrees"
   calib handeye --intrinsics ${CALIB_OUT}/cam0.yaml --board ${CALIB_DATA}/chessboard_8x6_corners.yaml --setup eye-in-hand
   --images ${CALIB_OUT}/data/handeye --poses ${CALIB_OUT}/data/handeye/poses.yaml)
+calib_cli_refuses(intrinsics_bad_board_every_problem
+  "^tangent: error: [^\n]*bad_board.yaml:4:7: type: unknown board type 'hexagons' \\(expected charuco or chessboard\\)\ntangent: error: [^\n]*bad_board.yaml:6:14: square_size: must be a finite number, got 'nan'\n$"
+  calib intrinsics --images ${CALIB_OUT}/data/intrinsics --board ${CALIB_DATA}/bad_board.yaml)
 calib_cli_refuses(intrinsics_too_few_views
   "skipped 1 image:.*\ntangent: error: [^\n]*intrinsics:0:0: need at least 40 usable board views, found 12\n$"
   calib intrinsics --images ${CALIB_OUT}/data/intrinsics --board ${CALIB_BOARD} --min-views 40)

@@ -1,5 +1,5 @@
 #pragma once
-// The dense form of ATACOM (atacom.md §2), the oracle of the fast form: SVD pseudo-inverse, full
+// The dense form of ATACOM (constraints/README.md#one-filter-step), the oracle of the fast form: SVD pseudo-inverse, full
 // QR null space, orthogonal Procrustes. Shared by the tests and the benchmark.
 #include <Eigen/Dense>
 

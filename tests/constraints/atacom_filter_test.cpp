@@ -1,9 +1,13 @@
 #include "tangent/constraints/atacom_filter.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "../common/scenarios.hpp"
 
@@ -20,7 +24,7 @@ struct Pick {
   AtacomFilter make() {
     RowSetOptions o;
     o.scene_links = *robot.config.scene_links;
-    return AtacomFilter(RowSet::build(robot.model, robot.cover, scene, o).value(), pickPreset(robot.model));
+    return AtacomFilter::create(RowSet::build(robot.model, robot.cover, scene, o).value(), pickPreset(robot.model)).value();
   }
 };
 
@@ -39,7 +43,7 @@ TEST(AtacomFilter, NanAnywhereGivesZeroAndInvalid) {
     else if (which == 2 * n + 1) ta = -INFINITY;
     else ts = std::nan("");
     out.setConstant(42);
-    const auto r = s.filter.step(qq, aa, now, ta, ts, out);
+    const auto r = s.filter.step(qq, aa, StepTimes{now, ta, ts}, out);
     EXPECT_EQ(r.status, FilterStatus::kInvalid) << which;
     EXPECT_EQ(out, Eigen::VectorXd::Zero(n)) << which;
   }
@@ -54,10 +58,10 @@ TEST(AtacomFilter, StaleInputBrakesWithinTheDecelerationLimit) {
   Eigen::VectorXd q(n), dq(n), out(n), previous(n);
   q << 0, -0.5, 0, -2.0, 0, 1.8, 0.7;
   dq.setConstant(0.5);
-  ASSERT_NE(s.filter.step(q, dq, 0, 0, 0, previous).status, FilterStatus::kInvalid);
+  ASSERT_NE(s.filter.step(q, dq, StepTimes{}, previous).status, FilterStatus::kInvalid);
   const double dt = s.filter.config().dt_s;
   for (int i = 1; i < 200; ++i) {
-    const auto r = s.filter.step(q, dq, i * dt, 0, i * dt, out);  // the action stops coming
+    const auto r = s.filter.step(q, dq, StepTimes{i * dt, 0, i * dt}, out);  // the action stops coming
     if (i * dt > s.filter.config().stale_after_s) {
       EXPECT_EQ(r.status, FilterStatus::kStale);
       if (r.scale == 1) {
@@ -131,7 +135,7 @@ TEST(AtacomFilter, MoreTouchingRowsThanTheStatusHoldsKeepsTheClosest) {
   scene.planes.push_back({"ceiling_as_floor", Eigen::Vector3d::UnitZ(), 2.0});
   RowSetOptions o;
   o.scene_links = *robot.config.scene_links;
-  AtacomFilter filter(RowSet::build(robot.model, robot.cover, scene, o).value(), pickPreset(robot.model));
+  AtacomFilter filter = AtacomFilter::create(RowSet::build(robot.model, robot.cover, scene, o).value(), pickPreset(robot.model)).value();
   Eigen::VectorXd q(7), dq = Eigen::VectorXd::Zero(7), out(7);
   q << 0, -0.3, 0, -2.2, 0, 2.0, 0.8;
   const FilterStep r = filter.step(q, dq, out);
@@ -160,14 +164,272 @@ TEST(AtacomFilter, RejectZeroesAndRestartsTheBrakeRamp) {
   Pick s;
   Eigen::VectorXd q(7), dq = Eigen::VectorXd::Constant(7, 0.5), out(7);
   q << 0, -0.3, 0, -2.2, 0, 2.0, 0.8;
-  s.filter.step(q, dq, 0, 0, 0, out);
+  s.filter.step(q, dq, StepTimes{}, out);
   ASSERT_GT(out.norm(), 0.5);
   const FilterStep r = s.filter.reject(out);
   EXPECT_EQ(r.status, FilterStatus::kInvalid);
   EXPECT_EQ(out, Eigen::VectorXd::Zero(7));
   // the ramp now starts from rest: a stale step stays at (about) zero
-  s.filter.step(q, dq, 1, 0, 1, out);
+  s.filter.step(q, dq, StepTimes{1, 0, 1}, out);
   EXPECT_LT(out.norm(), 1e-9);
+}
+
+// G (u_aux + B_q u_rfm) for the filter's own rows at q, from a separate AtacomCore: the unscaled
+// safe velocity FilterStep::scale is measured against, computed without the filter's help
+Eigen::VectorXd unscaledReference(const AtacomFilter& filter, const Eigen::VectorXd& q, const Eigen::VectorXd& dq_policy) {
+  RowSet rows = filter.rowSet();  // a copy: evaluate() writes its buffers
+  const int n = rows.dof(), m = rows.rows();
+  const FilterConfig& c = filter.config();
+  Eigen::VectorXd k(m), psi(m), beta(m), ua(n), ut(n);
+  Eigen::MatrixXd J(m, n);
+  rows.evaluate(q, k, J, psi);
+  for (int i = 0; i < m; ++i) {
+    const RowType t = rows.type(i);
+    beta[i] = t == RowType::kJointLimit      ? c.beta_joint
+              : t == RowType::kSelfCollision ? c.beta_self
+              : t == RowType::kLinkPoint     ? c.beta_point
+                                             : c.beta_scene;
+  }
+  AtacomCore core(n, m);
+  core.solve(k, J, psi, c.v_max, beta, dq_policy.cwiseQuotient(c.v_max), c.atacom, ua, ut);
+  return (ua + ut).cwiseProduct(c.v_max);
+}
+
+// the scale reported is the ratio applied: |dq_safe| / |G (u_aux + B_q u_rfm)|
+void expectScaleIsTheAppliedRatio(const AtacomFilter& filter, const FilterStep& r, const Eigen::VectorXd& q,
+                                  const Eigen::VectorXd& dq_policy, const Eigen::VectorXd& out) {
+  const Eigen::VectorXd unscaled = unscaledReference(filter, q, dq_policy);
+  EXPECT_LT((filter.unscaledVelocity() - unscaled).norm(), 1e-12 * unscaled.norm());
+  EXPECT_NEAR(r.scale, out.norm() / unscaled.norm(), 1e-12);
+}
+
+TEST(AtacomFilter, ScaleIsTheRatioAppliedWhenSaturating) {
+  Pick s;
+  const int n = s.filter.dof();
+  // far from every boundary (u_aux = 0), the wrist asked for 1.6 times its velocity limit
+  Eigen::VectorXd q(n), dq = Eigen::VectorXd::Zero(n), out(n);
+  q << 0, -0.3, 0, -2.2, 0, 2.0, 0.8;
+  dq[6] = 1.6 * s.filter.config().v_max[6];
+  const FilterStep r = s.filter.step(q, dq, out);
+  ASSERT_LT(r.k_max, -0.05);
+  EXPECT_EQ(r.status, FilterStatus::kScaled);
+  EXPECT_NEAR(r.saturation_scale, 1 / 1.6, 0.02) << "the wrist at its limit";
+  EXPECT_EQ(r.guard_scale, 1) << "the guard does not act here";
+  EXPECT_NEAR(out.cwiseAbs().cwiseQuotient(s.filter.config().v_max).maxCoeff(), 1, 1e-12);
+  expectScaleIsTheAppliedRatio(s.filter, r, q, dq, out);
+  // with u_aux = 0 the tangential part is all of it: the ratio is saturate()'s factor (the old
+  // `scale`, the guard's s alone, said 1 here)
+  EXPECT_NEAR(r.scale, r.saturation_scale, 1e-12);
+}
+
+TEST(AtacomFilter, ScaleIsTheRatioAppliedWhenTheGuardLimits) {
+  Pick s;
+  const int n = s.filter.dof();
+  const auto& lim = s.robot.model.limits()[3];
+  // the elbow at k = -0.02 of its upper limit (no joint margin in Pick's rows), moving toward it
+  // at 1 rad/s, inside the velocity limit (about 2.2 rad/s): at 60 Hz with v_s β = 300 one step
+  // would overshoot (dt v_s β > 1), so the guard cuts it
+  const double half = (lim.upper - lim.lower) / 2, mid = (lim.upper + lim.lower) / 2;
+  Eigen::VectorXd q(n), dq = Eigen::VectorXd::Zero(n), out(n);
+  q << 0, -0.3, 0, mid + half * std::sqrt(1 - 0.02), 0, 2.0, 0.8;
+  dq[3] = 1.0;
+  const FilterStep r = s.filter.step(q, dq, out);
+  ASSERT_NEAR(r.k_max, -0.02, 1e-9);
+  EXPECT_EQ(r.status, FilterStatus::kScaled);
+  EXPECT_EQ(r.saturation_scale, 1) << "inside the velocity box";
+  EXPECT_LT(r.guard_scale, 0.6) << "the discrete-time guard shortens the step";
+  EXPECT_GT(r.guard_scale, 0);
+  expectScaleIsTheAppliedRatio(s.filter, r, q, dq, out);
+  EXPECT_NEAR(r.scale, r.guard_scale, 1e-12);
+  // and both together: the same approach asked for 3x the velocity limit
+  dq[3] = 3 * s.filter.config().v_max[3];
+  const FilterStep both = s.filter.step(q, dq, out);
+  EXPECT_LT(both.saturation_scale, 1);
+  EXPECT_LT(both.guard_scale, 1);
+  expectScaleIsTheAppliedRatio(s.filter, both, q, dq, out);
+  EXPECT_NEAR(both.scale, both.saturation_scale * both.guard_scale, 1e-12) << "u_aux = 0: the factors multiply";
+}
+
+TEST(AtacomFilter, ScaleIsTheRatioAppliedWhileCorrecting) {
+  // a violated joint limit: error correction (u_aux != 0) pushes back while the policy pushes on
+  Pick s;
+  const int n = s.filter.dof();
+  const auto& lim = s.robot.model.limits()[3];
+  Eigen::VectorXd q(n), dq = Eigen::VectorXd::Zero(n), out(n);
+  q << 0, -0.3, 0, lim.upper + 0.01, 0, 2.0, 0.8;
+  dq[3] = s.filter.config().v_max[3];
+  const FilterStep r = s.filter.step(q, dq, out);
+  EXPECT_EQ(r.status, FilterStatus::kInfeasible);
+  expectScaleIsTheAppliedRatio(s.filter, r, q, dq, out);
+  EXPECT_LE(r.saturation_scale, 1);
+  EXPECT_LE(r.guard_scale, 1);
+  EXPECT_LT(out[3], 0) << "the correction wins";
+  EXPECT_GT(s.filter.unscaledVelocity().norm(), 0);
+}
+
+TEST(AtacomFilter, ScaleShowsTheBrakeRampHeldAgainstTheFilter) {
+  // braking on stale input next to a boundary: the filter bends the ramp down, the deceleration
+  // clamp holds it at a_max dt from the last output, so more than the filter's own velocity is
+  // sent (scale > 1) and only the guard may still cut it
+  Pick s;
+  const auto& lim = s.robot.model.limits()[3];
+  const double half = (lim.upper - lim.lower) / 2, mid = (lim.upper + lim.lower) / 2;
+  Eigen::VectorXd q(7), dq = Eigen::VectorXd::Zero(7), out(7);
+  q << 0, -0.3, 0, mid + half * std::sqrt(1 - 0.02), 0, 2.0, 0.8;
+  dq[3] = 2.0;
+  for (int i = 0; i < 3; ++i) s.filter.step(q, dq, StepTimes{}, out);
+  const Eigen::VectorXd previous = out;
+  const FilterStep r = s.filter.step(q, dq, StepTimes{1, 0, 1}, out);
+  ASSERT_EQ(r.status, FilterStatus::kStale);
+  EXPECT_EQ(r.guard_scale, 1);
+  EXPECT_GT(r.scale, 1.05);
+  // stale: the filter's input is the brake ramp, each joint a_max dt closer to rest
+  const FilterConfig& c = s.filter.config();
+  Eigen::VectorXd ramp(7);
+  for (int j = 0; j < 7; ++j) {
+    const double step = c.a_max[j] * c.dt_s;
+    ramp[j] = previous[j] > 0 ? std::max(0.0, previous[j] - step) : std::min(0.0, previous[j] + step);
+  }
+  expectScaleIsTheAppliedRatio(s.filter, r, q, ramp, out);
+  EXPECT_NEAR(out[3], ramp[3], 1e-12) << "held at the deceleration limit";
+  EXPECT_LT(s.filter.unscaledVelocity()[3], ramp[3]) << "what the filter alone would have sent";
+}
+
+// More touching rows than joints (constraints/README.md#when-the-tangent-basis-collapses) is a
+// count; whether they lock every direction is
+// what bq_sigma_max and touching_sigma_min tell apart.
+TEST(AtacomFilter, ReportsWhetherTheTouchingRowsLockEveryDirection) {
+  Robot robot = loadBundled("fr3");
+  RowSetOptions o;
+  o.scene_links = *robot.config.scene_links;
+  Eigen::VectorXd q(7), dq = Eigen::VectorXd::Constant(7, 0.3), out(7);
+  q << 0, -0.3, 0, -2.2, 0, 2.0, 0.8;
+  // (a) every scene sphere below a plane at 2 m: dozens of touching rows, but all of them are
+  // heights, which joint 1 (a vertical axis) does not change: H_t has a zero column, B_q keeps
+  // joint 1 whole
+  ConstraintSet ceiling;
+  ceiling.planes.push_back({"ceiling_as_floor", Eigen::Vector3d::UnitZ(), 2.0});
+  AtacomFilter heights = AtacomFilter::create(RowSet::build(robot.model, robot.cover, ceiling, o).value(), pickPreset(robot.model)).value();
+  const FilterStep a = heights.step(q, dq, out);
+  EXPECT_GT(a.touching, 2 * heights.dof());
+  EXPECT_TRUE(a.over_constrained);
+  EXPECT_LT(a.touching_sigma_min, 1e-9) << "dependent rows: no row moves joint 1";
+  EXPECT_GT(a.bq_sigma_max, 0.999) << "so joint 1 passes unchanged";
+  // (b) every joint on a limit (and spheres on the table and the boxes): rows along every joint
+  // direction, B_q collapses
+  Pick s;
+  for (int j = 0; j < 7; ++j) q[j] = j % 2 ? robot.model.limits()[static_cast<std::size_t>(j)].upper
+                                            : robot.model.limits()[static_cast<std::size_t>(j)].lower;
+  const FilterStep b = s.filter.step(q, dq, out);
+  EXPECT_GT(b.touching, s.filter.dof());
+  EXPECT_TRUE(b.over_constrained);
+  EXPECT_GT(b.touching_sigma_min, 0.1) << "independent rows";
+  EXPECT_LT(b.bq_sigma_max, 0.2) << "no direction of the policy action keeps more than 20 %";
+  // (c) far from everything: B_q about the identity, nothing touching
+  q << 0, -0.3, 0, -2.2, 0, 2.0, 0.8;
+  const FilterStep free = s.filter.step(q, dq, out);
+  EXPECT_EQ(free.touching, 0);
+  EXPECT_FALSE(free.over_constrained);
+  EXPECT_GT(free.bq_sigma_max, 0.99);
+  EXPECT_LE(free.bq_sigma_max, 1);
+  EXPECT_EQ(free.touching_sigma_min, std::numeric_limits<double>::infinity());
+}
+
+TEST(AtacomFilter, ReportsTheSingularityOfTheTouchingRows) {
+  // the iiwa14 straight up (q = 0: every joint moves the flange horizontally, none vertically)
+  // with an upper bound on the flange height right at it: one touching row with a zero gradient
+  Robot robot = loadBundled("iiwa14");
+  Kinematics kin(robot.model);
+  const int tip = robot.model.linkIndex("iiwa_link_ee");
+  auto touchingAt = [&](const Eigen::VectorXd& q) {
+    kin.update(q);
+    const double tau = airHockeyPreset(robot.model).atacom.tau;
+    RowSetOptions o;
+    o.scene_links = {"iiwa_link_7"};
+    o.link_points = {{"ee z_high", "iiwa_link_ee", Eigen::Vector3d::Zero(), 2, kin.T_base_link(tip).translation().z() + tau / 2, true}};
+    return AtacomFilter::create(RowSet::build(robot.model, robot.cover, ConstraintSet{}, o).value(), airHockeyPreset(robot.model))
+        .value();
+  };
+  Eigen::VectorXd dq = Eigen::VectorXd::Constant(7, 0.2), out(7);
+  const Eigen::VectorXd upright = Eigen::VectorXd::Zero(7);
+  AtacomFilter singular = touchingAt(upright);
+  const FilterStep r = singular.step(upright, dq, out);
+  ASSERT_EQ(r.touching, 1);
+  EXPECT_EQ(singular.rowSet().describe(r.touching_rows.row[0]), "link_point ee z_high (iiwa_link_ee)");
+  EXPECT_LT(r.touching_sigma_min, 1e-9) << "the flange cannot move up or down at q = 0";
+  EXPECT_FALSE(r.over_constrained);
+  // bent: the same row touching, but the arm can move off it
+  Eigen::VectorXd bent(7);
+  bent << 0.2, 0.6, 0, -1.0, 0, 0.5, 0;
+  AtacomFilter regular = touchingAt(bent);
+  const FilterStep b = regular.step(bent, dq, out);
+  ASSERT_EQ(b.touching, 1);
+  // the value is |(J_k G)_row|: check it against the row itself
+  RowSet rows = regular.rowSet();
+  Eigen::VectorXd k(rows.rows()), psi(rows.rows());
+  Eigen::MatrixXd J(rows.rows(), 7);
+  rows.evaluate(bent, k, J, psi);
+  const double expected = J.row(b.touching_rows.row[0]).cwiseProduct(regular.config().v_max.transpose()).norm();
+  EXPECT_GT(expected, 0.1);
+  EXPECT_NEAR(b.touching_sigma_min, expected, 1e-9 * expected);
+}
+
+TEST(AtacomFilter, ATimeFromTheFutureIsStale) {
+  Pick s;
+  Eigen::VectorXd q(7), dq = Eigen::VectorXd::Constant(7, 0.5), out(7);
+  q << 0, -0.3, 0, -2.2, 0, 2.0, 0.8;
+  auto at = [](double now, double action, double state) {
+    StepTimes t;
+    t.now_s = now;
+    t.action_time_s = action;
+    t.state_time_s = state;
+    return t;
+  };
+  EXPECT_EQ(s.filter.step(q, dq, at(1, 1, 1), out).status, FilterStatus::kOk);
+  EXPECT_EQ(s.filter.step(q, dq, at(1, 1.5, 1), out).status, FilterStatus::kStale) << "an action issued in the future";
+  EXPECT_EQ(s.filter.step(q, dq, at(1, 1, 1.01), out).status, FilterStatus::kStale) << "a state measured in the future";
+  EXPECT_EQ(s.filter.step(q, dq, at(1, 1 + 2 * kFutureTolerance_s, 1), out).status, FilterStatus::kStale);
+  // within the tolerance: clock rounding, still now (Unix time in a double is good to ~2.4e-7 s)
+  const double unix_now = 1.7e9;
+  EXPECT_NE(s.filter.step(q, dq, at(unix_now, unix_now + 2.4e-7, unix_now + 2.4e-7), out).status, FilterStatus::kStale);
+  EXPECT_NE(s.filter.step(q, dq, at(1, 1 + 0.5 * kFutureTolerance_s, 1), out).status, FilterStatus::kStale);
+  // `now` swapped with an older time is no longer taken as fresh input
+  EXPECT_EQ(s.filter.step(q, dq, at(0.95, 1.0, 1.0), out).status, FilterStatus::kStale);
+  // and a stale step from the future brakes like any other: from rest it stays at rest
+  s.filter.reject(out);
+  s.filter.step(q, dq, at(2, 3, 2), out);
+  EXPECT_LT(out.norm(), 1e-9);
+}
+
+TEST(AtacomFilter, CreateFillsEmptyVectorsAndNamesAWrongField) {
+  Robot robot = loadBundled("fr3");
+  RowSetOptions o;
+  o.scene_links = *robot.config.scene_links;
+  const RowSet rows = RowSet::build(robot.model, robot.cover, ConstraintSet{}, o).value();
+  FilterConfig config = pickPreset(robot.model);
+  // empty v_max: the URDF velocity limits (not 1 rad/s); empty a_max: the default deceleration
+  config.v_max.resize(0);
+  config.a_max.resize(0);
+  const auto filled = AtacomFilter::create(rows, config);
+  ASSERT_TRUE(filled.ok()) << filled.message();
+  EXPECT_EQ(filled->config().v_max, velocityLimits(robot.model));
+  EXPECT_EQ(filled->config().v_max, rows.velocityLimits());
+  EXPECT_EQ(filled->config().a_max, Eigen::VectorXd::Constant(7, kDefaultDeceleration_radps2));
+  // a v_max of the wrong size is an error naming the field, never a silent default
+  config.v_max = Eigen::VectorXd::Constant(6, 2.0);
+  const auto wrong = AtacomFilter::create(rows, config);
+  ASSERT_FALSE(wrong.ok());
+  ASSERT_EQ(wrong.errors().size(), 1u) << wrong.message();
+  EXPECT_EQ(wrong.error().key, "v_max");
+  EXPECT_EQ(wrong.error().str(), "v_max: has 6 entries, the robot has 7 joints");
+  EXPECT_THROW(wrong.value(), BadResultAccess);
+  // every problem at once
+  config.a_max = Eigen::VectorXd::Constant(8, 10.0);
+  config.dt_s = -1;
+  const auto many = AtacomFilter::create(rows, config);
+  ASSERT_FALSE(many.ok());
+  EXPECT_EQ(many.errors().size(), 3u) << many.message();
+  EXPECT_THAT(many.message(), ::testing::HasSubstr("a_max: has 8 entries, the robot has 7 joints"));
 }
 
 }  // namespace

@@ -5,12 +5,17 @@
 
 #include "../common/dense_atacom.hpp"
 #include "../common/scenarios.hpp"
+#include "../common/seeded_random.hpp"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <random>
+#include <vector>
 
 namespace tangent::constraints {
 namespace {
@@ -24,10 +29,23 @@ int trials() {
   return env ? std::max(1, std::atoi(env)) : 3000;
 }
 
+// Where atacom.md's 1e-7 applies and where it cannot. The 1e-7 is the dense form's own precision
+// at τ = 1e-6 and holds while cond(S) = σ_max(R) / σ_min(R) <= 1e5, S = [I; D^-1 H]. Rows touching
+// at τ = 1e-6 put 1/a_i up to 1e6 into S, so cond(S) reaches ~4e6 in these trials. No double
+// precision method does better than its condition number times machine epsilon there: a
+// backward-stable solve gets B_q u_rfm to about cond(S) · eps (4e6 · 2.2e-16 ≈ 1e-9), and u_aux, a
+// least-squares solution with a large residual (error correction against a direction the rows
+// cannot move, e.g. a singular J), to about cond(S)^2 · eps · η (Golub & Van Loan, §5.3; η = |S x -
+// b| / (|S| |x|)): ≈ 3e-3 · η at cond(S) = 4e6. Measured against long double, the worst errors are
+// 3.5e-5 (fast) and 3.0e-5 (dense), both at cond(S) ≈ 4e6 with a singular J: the two double forms
+// lose the same, so it is the conditioning, not the algorithm. Hence 1e-4, about 3x the worst seen,
+// and only against the long double reference; the largest cond(S) of the run is printed.
+constexpr double kIllConditionedTolerance = 1e-4;
+
 TEST(Atacom, FastFormAgreesWithTheDenseForm) {
   std::mt19937 rng(2021);
   std::uniform_real_distribution<double> u(-1, 1);
-  double worst = 0, worst_fast_ill = 0, worst_dense_ill = 0;
+  double worst = 0, worst_fast_ill = 0, worst_dense_ill = 0, largest_cond = 0;
   int ill_conditioned = 0;
   for (int trial = 0; trial < trials(); ++trial) {
     const int n = 2 + trial % 6;                    // 2..7 joints
@@ -38,7 +56,7 @@ TEST(Atacom, FastFormAgreesWithTheDenseForm) {
     p.slack_velocity = 1 + 10 * std::abs(u(rng));
     p.lambda_c = 50;
     p.drift_clipping = trial % 4 != 0;
-    Eigen::MatrixXd J = Eigen::MatrixXd::Random(m, n);
+    Eigen::MatrixXd J = tangent::testing::uniformMatrix(rng, m, n);
     if (trial % 7 == 0 && n > 2) J.col(1) = J.col(0);  // a singular arm
     Eigen::VectorXd k(m), psi(m), beta(m);
     for (int i = 0; i < m; ++i) {
@@ -51,8 +69,8 @@ TEST(Atacom, FastFormAgreesWithTheDenseForm) {
       psi[i] = u(rng);
       beta[i] = 1 + 9 * std::abs(u(rng));
     }
-    const Eigen::VectorXd v_max = Eigen::VectorXd::Constant(n, 1.0) + 2 * Eigen::VectorXd::Random(n).cwiseAbs();
-    const Eigen::VectorXd u_rfm = Eigen::VectorXd::Random(n);
+    const Eigen::VectorXd v_max = Eigen::VectorXd::Constant(n, 1.0) + 2 * tangent::testing::uniformVector(rng, n).cwiseAbs();
+    const Eigen::VectorXd u_rfm = tangent::testing::uniformVector(rng, n);
     AtacomCore core(n, m);
     Eigen::VectorXd ua(n), ut(n);
     core.solve(k, J, psi, v_max, beta, u_rfm, p, ua, ut);
@@ -72,14 +90,16 @@ TEST(Atacom, FastFormAgreesWithTheDenseForm) {
       const double dense_err = std::max(rel(d.u_aux, ref.u_aux), rel(d.u_tangent, ref.u_tangent));
       worst_fast_ill = std::max(worst_fast_ill, fast_err);
       worst_dense_ill = std::max(worst_dense_ill, dense_err);
-      ASSERT_LT(fast_err, 1e-4) << "trial " << trial;
+      largest_cond = std::max(largest_cond, core.sigmaMax() / core.sigmaMin());
+      // 1e-4, not 1e-7: cond(S) up to ~4e6 times eps, squared for u_aux (kIllConditionedTolerance)
+      ASSERT_LT(fast_err, kIllConditionedTolerance) << "trial " << trial << " cond(S) " << core.sigmaMax() / core.sigmaMin();
     }
     ASSERT_TRUE(ua.allFinite() && ut.allFinite());
     ASSERT_GE(core.sigmaMin(), 1 - 1e-9);  // M >= I
   }
-  std::printf("fast vs dense: worst %.3g over the well-conditioned trials; %d trials with cond(S) > 1e5, "
+  std::printf("fast vs dense: worst %.3g over the well-conditioned trials; %d trials with cond(S) > 1e5 (largest %.3g), "
               "worst error against long double: fast %.3g, dense %.3g\n",
-              worst, ill_conditioned, worst_fast_ill, worst_dense_ill);
+              worst, ill_conditioned, largest_cond, worst_fast_ill, worst_dense_ill);
   RecordProperty("worst_relative_error", std::to_string(worst));
 }
 
@@ -87,7 +107,7 @@ TEST(Atacom, FastFormAgreesWithTheDenseForm) {
 // at the tolerance (k = -τ, the kink of μ = max(-k, τ), and its floating-point neighbours), more
 // touching rows than joints, rank-deficient Jacobians, and the real arms' row Jacobians at their
 // singular configurations. Same acceptance as above: 1e-7 against the dense form where cond(S) <=
-// 1e5, else 1e-4 against the dense form in long double.
+// 1e5, else kIllConditionedTolerance (1e-4, and why) against the dense form in long double.
 struct Agreement {
   double worst = 0, worst_ill = 0, worst_fast_vs_ld = 0;
   int trials = 0, ill = 0, dense_off = 0;
@@ -125,7 +145,9 @@ void compare(const Eigen::VectorXd& k, const Eigen::MatrixXd& J, const Eigen::Ve
     const Dense ref = denseAtacom<long double>(k, J, psi, v_max, beta, u_rfm, p);
     const double err = std::max(rel(ua, ref.u_aux), rel(ut, ref.u_tangent));
     a->worst_ill = std::max(a->worst_ill, err);
-    ASSERT_LT(err, 1e-4) << what;
+    // 1e-4, not 1e-7: beyond cond(S) = 1e5 double precision is limited to cond(S) · eps, and to
+    // cond(S)^2 · eps · η for the least-squares u_aux (kIllConditionedTolerance has the numbers)
+    ASSERT_LT(err, kIllConditionedTolerance) << what << " cond(S) " << core.sigmaMax() / core.sigmaMin();
   }
 }
 
@@ -228,8 +250,9 @@ TEST(Atacom, FarFromEveryBoundaryTheActionKeepsItsMeaning) {
   AtacomCore core(n, m);
   const Eigen::VectorXd k = Eigen::VectorXd::Constant(m, -0.5), psi = Eigen::VectorXd::Zero(m),
                         beta = Eigen::VectorXd::Constant(m, 10), v = Eigen::VectorXd::Ones(n);
-  const Eigen::MatrixXd J = Eigen::MatrixXd::Random(m, n);
-  const Eigen::VectorXd u_rfm = Eigen::VectorXd::Random(n);
+  std::mt19937 rng(3);
+  const Eigen::MatrixXd J = tangent::testing::uniformMatrix(rng, m, n);
+  const Eigen::VectorXd u_rfm = tangent::testing::uniformVector(rng, n);
   Eigen::VectorXd ua(n), ut(n);
   core.solve(k, J, psi, v, beta, u_rfm, p, ua, ut);
   EXPECT_LT((ut - u_rfm).norm() / u_rfm.norm(), 1e-3);
@@ -263,14 +286,93 @@ TEST(Atacom, TouchingRowSlowsMotionIntoTheBoundaryAndViolationPushesBack) {
 
 TEST(Atacom, SaturationKeepsTheBoxAndTheDirection) {
   Eigen::VectorXd out(3);
-  EXPECT_EQ(saturate(Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0.5, 0.2, 0), out), 0);
+  double factor = -1;
+  EXPECT_EQ(saturate(Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0.5, 0.2, 0), out, &factor), 0);
   EXPECT_TRUE(out.isApprox(Eigen::Vector3d(0.6, 0.2, 0)));
-  EXPECT_EQ(saturate(Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(1.0, 2.0, 0), out), 1);
+  EXPECT_EQ(factor, 1);
+  EXPECT_EQ(saturate(Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(1.0, 2.0, 0), out, &factor), 1);
   EXPECT_LE(out.cwiseAbs().maxCoeff(), 1 + 1e-15);
   EXPECT_NEAR(out[0], 0.5 + 0.5 * 1.0, 1e-15);  // s = 0.5 from the second joint
-  EXPECT_EQ(saturate(Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, 1, 0), out), 2);
+  EXPECT_EQ(factor, 0.5);
+  EXPECT_EQ(saturate(Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, 1, 0), out, &factor), 2);
   EXPECT_NEAR(out.cwiseAbs().maxCoeff(), 1, 1e-15);
   EXPECT_NEAR(out[1] / out[0], 0.5, 1e-15);
+  EXPECT_EQ(factor, 0.5) << "the uniform factor 1 / |u_aux + t|_inf";
+  // u_aux outside the box but pulled back inside by t: nothing to scale
+  EXPECT_EQ(saturate(Eigen::Vector3d(1.5, 0, 0), Eigen::Vector3d(-0.8, 0.3, 0), out, &factor), 2);
+  EXPECT_EQ(factor, 1);
+  EXPECT_TRUE(out.isApprox(Eigen::Vector3d(0.7, 0.3, 0)));
+}
+
+// σ_min of the touching rows' H = J_k G against an SVD of those rows, on random problems with
+// 0 ... 3n touching rows, rank-deficient ones included; and the count.
+TEST(Atacom, TouchingRowsSmallestSingularValueMatchesAnSvd) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int rank_deficient = 0, none = 0, crowded = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int n = 2 + trial % 6, m = 1 + static_cast<int>(rng() % 24);
+    AtacomParams p;
+    p.tau = trial % 2 ? 1e-3 : 1e-6;
+    Eigen::MatrixXd J = Eigen::MatrixXd::NullaryExpr(m, n, [&] { return u(rng); });
+    if (trial % 3 == 0) J.col(n - 1) = J.col(0);  // dependent columns: H_t loses rank once m_t >= n
+    Eigen::VectorXd k(m);
+    const int touching_every = 1 + static_cast<int>(rng() % 4);
+    for (int i = 0; i < m; ++i) k[i] = i % touching_every == 0 && trial % 10 != 0 ? -p.tau / 2 : -0.2;
+    const Eigen::VectorXd v_max = Eigen::VectorXd::Constant(n, 1.0) + Eigen::VectorXd::NullaryExpr(n, [&] { return std::abs(u(rng)); });
+    Eigen::VectorXd ua(n), ut(n);
+    AtacomCore core(n, m);
+    core.solve(k, J, Eigen::VectorXd::Zero(m), v_max, Eigen::VectorXd::Constant(m, 10), Eigen::VectorXd::Zero(n), p, ua, ut);
+    std::vector<int> rows;
+    for (int i = 0; i < m; ++i)
+      if (k[i] > -p.tau) rows.push_back(i);
+    ASSERT_EQ(core.touchingRows(), static_cast<int>(rows.size())) << trial;
+    if (rows.empty()) {
+      ++none;
+      EXPECT_EQ(core.touchingSigmaMin(), std::numeric_limits<double>::infinity());
+      continue;
+    }
+    Eigen::MatrixXd H(rows.size(), n);
+    for (std::size_t r = 0; r < rows.size(); ++r) H.row(static_cast<Eigen::Index>(r)) = J.row(rows[r]).cwiseProduct(v_max.transpose());
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(H).singularValues();
+    const double expected = sv[std::min<Eigen::Index>(static_cast<Eigen::Index>(rows.size()), n) - 1];
+    // from the eigenvalues of H^T H: exact in σ^2 to ~eps σ_max^2
+    EXPECT_NEAR(core.touchingSigmaMin() * core.touchingSigmaMin(), expected * expected, 1e-12 * sv[0] * sv[0])
+        << "trial " << trial << " touching " << rows.size() << " n " << n;
+    rank_deficient += expected < 1e-9 * sv[0];
+    crowded += static_cast<int>(rows.size()) > n;
+  }
+  EXPECT_GT(rank_deficient, 20);
+  EXPECT_GT(none, 20);
+  EXPECT_GT(crowded, 20);
+}
+
+// The core keeps its buffers behind a pointer: a copy must be independent of the original.
+TEST(Atacom, CopiesAreIndependent) {
+  const int n = 4, m = 6;
+  AtacomParams p;
+  std::mt19937 rng(4);
+  const Eigen::MatrixXd J = tangent::testing::uniformMatrix(rng, m, n);
+  const Eigen::VectorXd beta = Eigen::VectorXd::Constant(m, 10), v = Eigen::VectorXd::Ones(n),
+                        u_rfm = tangent::testing::uniformVector(rng, n);
+  Eigen::VectorXd k = Eigen::VectorXd::Constant(m, -0.5), ua(n), ut(n), ua2(n), ut2(n);
+  k[0] = 0.001;
+  AtacomCore a(n, m);
+  a.solve(k, J, Eigen::VectorXd::Zero(m), v, beta, u_rfm, p, ua, ut);
+  AtacomCore b = a;
+  EXPECT_EQ(b.touchingRows(), 1);
+  EXPECT_EQ(b.sigmaMin(), a.sigmaMin());
+  k[0] = -0.5;
+  b.solve(k, J, Eigen::VectorXd::Zero(m), v, beta, u_rfm, p, ua2, ut2);
+  EXPECT_EQ(b.touchingRows(), 0);
+  EXPECT_EQ(a.touchingRows(), 1) << "solving the copy left the original alone";
+  AtacomCore c(1, 1);
+  c = std::move(b);
+  EXPECT_EQ(c.dof(), n);
+  k[0] = 0.001;
+  c.solve(k, J, Eigen::VectorXd::Zero(m), v, beta, u_rfm, p, ua2, ut2);
+  EXPECT_EQ(ua2, ua);
+  EXPECT_EQ(ut2, ut);
 }
 
 }  // namespace

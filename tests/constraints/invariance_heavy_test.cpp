@@ -89,7 +89,7 @@ TEST_P(ForwardInvariance, AdversarialEpisodesStaySafe) {
     ASSERT_TRUE(rows.ok()) << rows.message();
     Eigen::VectorXd q0;
     if (!randomSafeStart(rows.value(), robot.model, rng, 0.01, &q0)) continue;  // boxes where the arm is
-    AtacomFilter filter(rows.value(), config);
+    AtacomFilter filter = AtacomFilter::create(rows.value(), config).value();
     const Policy policy = static_cast<Policy>(e % 5);
     std::mt19937 policy_rng(static_cast<unsigned>(e));
     const Outcome a = run(filter, rows.value(), robot.model, kin, scene, policy, q0, config.dt_s, steps, true, policy_rng);

@@ -28,7 +28,8 @@ struct Rig {
     RowSetOptions o;
     o.scene_links = *robot.config.scene_links;
     const auto file = readFilterFile(std::string(TANGENT_SOURCE_DIR) + "/data/filters/pick_fr3.yaml").value();
-    return AtacomFilter(RowSet::build(robot.model, robot.cover, scene, o).value(), makeConfig(file, robot.model, rate_hz));
+    return AtacomFilter::create(RowSet::build(robot.model, robot.cover, scene, o).value(), makeConfig(file, robot.model, rate_hz))
+        .value();
   }
 };
 
@@ -116,7 +117,7 @@ TEST(PolicyRunner, NewChunksReplaceTheCurrentOneWhenDue) {
   EXPECT_EQ(r.chunk, 1);
   EXPECT_EQ(r.action, 0);  // floor((0.3 - 0.25) * 15) = 0
   EXPECT_EQ(runner.action(), second.col(0));
-  r = runner.step(s.q, 0.25 + 1.5 / 15, 0.4, dq);
+  r = runner.step(s.q, 0.25 + 1.5 / 15, 0.25 + 1.5 / 15, dq);
   EXPECT_EQ(r.action, 1) << "latency alignment: the actions already due are skipped";
   // a chunk for the future waits until its time, the current one keeps running
   ASSERT_EQ(runner.submit(0.6, third), SubmitResult::kAccepted);
@@ -179,6 +180,17 @@ TEST(PolicyRunner, BrakesWhenNoChunkComesWithinTheStaleAge) {
   EXPECT_NE(r.filter.status, FilterStatus::kStale);
 }
 
+TEST(PolicyRunner, AStateFromTheFutureIsStale) {
+  Rig s;
+  PolicyRunner runner(s.filter, {15, 10, 8, Interpolation::kZeroOrderHold});
+  runner.submit(0.0, Eigen::MatrixXd::Constant(7, 10, 0.2));
+  Eigen::VectorXd dq(7);
+  EXPECT_EQ(runner.step(s.q, 0.1, 0.1, dq).filter.status, FilterStatus::kOk);
+  // the state stamped after now (e.g. now and state time swapped): stale, not fresh
+  EXPECT_EQ(runner.step(s.q, 0.1, 0.2, dq).filter.status, FilterStatus::kStale);
+  EXPECT_EQ(runner.step(s.q, 0.15, 0.1, dq).filter.status, FilterStatus::kOk) << "0.05 s old is not stale";
+}
+
 TEST(PolicyRunner, DrivesTheFilterWithTheInEffectAction) {
   // the runner's output equals a second, identical filter stepped by hand with the action in effect
   Rig a, b;
@@ -197,7 +209,7 @@ TEST(PolicyRunner, DrivesTheFilterWithTheInEffectAction) {
     }
     const RunnerStep r = runner.step(q, t, t, dq_runner);
     const double issued = std::min(t, 8 * (k / 8) / 60.0 + 8 / 15.0);
-    const FilterStep d = b.filter.step(q, runner.jointAction(), t, issued, t, dq_direct);
+    const FilterStep d = b.filter.step(q, runner.jointAction(), StepTimes{t, issued, t}, dq_direct);
     ASSERT_EQ(dq_runner, dq_direct) << k;
     ASSERT_EQ(r.filter.status, d.status) << k;
     q += dq_runner / 60.0;
@@ -237,8 +249,9 @@ TEST(PolicyRunner, NanInAnyInputGivesZeroAndInvalid) {
 TEST(PolicyRunner, CartesianActionsAreMappedAtTheCurrentConfiguration) {
   Robot robot = loadBundled("iiwa14");
   const auto file = readFilterFile(std::string(TANGENT_SOURCE_DIR) + "/data/filters/air_hockey_iiwa14.yaml").value();
-  AtacomFilter filter(RowSet::build(robot.model, robot.cover, ConstraintSet{}, file.rows).value(),
-                      makeConfig(file, robot.model));
+  AtacomFilter filter =
+      AtacomFilter::create(RowSet::build(robot.model, robot.cover, ConstraintSet{}, file.rows).value(), makeConfig(file, robot.model))
+          .value();
   CartesianPolicy cartesian(robot.model);
   CartesianPolicy reference(robot.model);
   PolicyRunner runner(filter, {12.5, 16, 16, Interpolation::kZeroOrderHold}, &cartesian);

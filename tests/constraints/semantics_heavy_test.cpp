@@ -1,10 +1,11 @@
-// atacom.md §8: what the filter costs in the interior, and recovery from violation.
+// constraints/README.md#the-cost-in-the-interior: what the filter costs in the interior, and recovery from violation.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
 #include "../common/scenarios.hpp"
 #include "tangent/constraints/filter_config.hpp"
+#include "../common/seeded_random.hpp"
 
 namespace tangent::constraints {
 namespace {
@@ -50,7 +51,7 @@ TEST_P(Semantics, InteriorDeviationIsBelowOnePercent) {
     options.scene_links = *robot.config.scene_links;
   }
   auto rows = RowSet::build(robot.model, robot.cover, scene, options).value();
-  AtacomFilter filter(rows, makeConfig(file, robot.model));
+  AtacomFilter filter = AtacomFilter::create(rows, makeConfig(file, robot.model)).value();
   const int n = filter.dof(), m = filter.rows();
   // bins of the distance to the nearest boundary (-k_max, in m or normalised units)
   const double edges[] = {0.0, 0.01, 0.03, 0.1, 0.2, 1e9};
@@ -66,7 +67,7 @@ TEST_P(Semantics, InteriorDeviationIsBelowOnePercent) {
     bool interior = true;
     for (int i = 0; i < m; ++i)
       interior &= -k[i] >= interiorThreshold(rows.info()[static_cast<std::size_t>(i)], options);
-    const Eigen::VectorXd a = 0.2 * Eigen::VectorXd::Random(n).cwiseProduct(filter.config().v_max);
+    const Eigen::VectorXd a = 0.2 * tangent::testing::uniformVector(rng, n).cwiseProduct(filter.config().v_max);
     filter.step(q, a, dq);
     const double deviation = (dq - a).norm() / a.norm();
     for (int b = 0; b < 5; ++b) {
@@ -116,7 +117,7 @@ TEST_P(Semantics, RecoversFromViolationWithoutGettingWorse) {
     q0[1] += 0.25;
   }
   auto rows = RowSet::build(robot.model, robot.cover, scene, options).value();
-  AtacomFilter filter(rows, makeConfig(file, robot.model));
+  AtacomFilter filter = AtacomFilter::create(rows, makeConfig(file, robot.model)).value();
   const int n = filter.dof(), m = filter.rows();
   Eigen::VectorXd q = q0, dq(n), k(m), psi(m);
   Eigen::MatrixXd J(m, n);

@@ -10,15 +10,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace tangent::calib;
   const std::string text(reinterpret_cast<const char*>(data), size);
   const auto r = parseIntrinsics(text, "/fuzz/camera.yaml");
-  if (const auto* cam = std::get_if<CameraModel>(&r)) {
-    if (!cam->check().empty()) std::abort();
+  if (r.ok()) {
+    const CameraModel& cam = r.value();
+    if (!cam.check().empty()) std::abort();
     for (auto f : {IntrinsicsFormat::kTangent, IntrinsicsFormat::kOpenCv, IntrinsicsFormat::kRosCameraInfo}) {
-      const auto again = parseIntrinsics(writeIntrinsics(*cam, f), "/fuzz/camera.yaml");
-      const auto* back = std::get_if<CameraModel>(&again);
-      if (!back || back->K != cam->K || back->distortion != cam->distortion) std::abort();
+      const auto again = parseIntrinsics(writeIntrinsics(cam, f), "/fuzz/camera.yaml");
+      if (!again.ok() || again.value().K != cam.K || again.value().distortion != cam.distortion) std::abort();
     }
-  } else if (std::get<FileError>(r).message.empty()) {
-    std::abort();
+  } else if (r.errors().empty() || r.error().message.empty()) {
+    std::abort();  // a failure must say why
   }
   return 0;
 }

@@ -82,8 +82,11 @@ INSTANTIATE_TEST_SUITE_P(Bundled, SceneGolden, ::testing::Values("tabletop_3cam"
 
 // Against the renderer's ground truth, for objects that every camera sees well (>= 1000 visible
 // pixels in each of the three views):
-//  * IoU >= 0.85 between the box (object margin removed) and the true surface's tight box in the
-//    box's own orientation. Comparing with one fixed "true box" would punish symmetric objects
+//  * IoU between the box (object margin removed) and the true surface's tight box in the box's own
+//    orientation at least that of the tight box grown by 3 mm on every side (the surface tolerance
+//    below): prod s_i / (s_i + 6 mm) over the tight box's edges s_i. The bound follows from the
+//    tolerance, not from the measured values, so it is per object: 0.78 for the 3 cm thick book,
+//    0.87 for the cereal box; a fixed 0.85 sat on the book's measured 0.852. Comparing with one fixed "true box" would punish symmetric objects
 //    (a can's box may turn freely about its axis) and near-ties (a mug's handle); so, separately,
 //    that orientation must be near-optimal: its tight true box within 10% of the true
 //    minimum box's volume.
@@ -97,7 +100,7 @@ TEST(SceneAccuracy, Tabletop3camBoxesMatchTheGroundTruth) {
   auto scene = perception::readSceneDescription(kScenes + "tabletop_3cam");
   ASSERT_TRUE(scene);
   int checked = 0;
-  std::printf("%-12s %8s %12s %10s %10s\n", "object", "IoU", "orientation", "surface", "views");
+  std::printf("%-12s %8s %8s %12s %10s %10s\n", "object", "IoU", "bound", "orientation", "surface", "views");
   for (const auto& fit : result.fits) {
     const auto* object = truth->findObject(fit.id);
     ASSERT_NE(object, nullptr) << fit.name;
@@ -127,20 +130,22 @@ TEST(SceneAccuracy, Tabletop3camBoxesMatchTheGroundTruth) {
       const Eigen::Vector3d local = fitted.R_base_box.transpose() * p;
       lo = lo.cwiseMin(local);
       hi = hi.cwiseMax(local);
-      inside += fitted.contains(p, 0.003) ? 1 : 0;
+      inside += fitted.contains(p, 0.003) ? 1 : 0;  // the surface tolerance
     }
     render::TrueBox tight;
     tight.R_base_box = fitted.R_base_box;
     tight.center_m = fitted.R_base_box * ((lo + hi) / 2);
     tight.size_m = hi - lo;
     const double iou = render::boxIoU(without_margin, tight);
+    const double tolerance_m = 0.003;
+    const double iou_bound = (tight.size_m.array() / (tight.size_m.array() + 2 * tolerance_m)).prod();
     const double orientation = tight.volume() / object->trueBox().volume();
     const double surface = static_cast<double>(inside) / static_cast<double>(samples.size());
-    std::printf("%-12s %8.3f %12.3f %9.2f%% %10zu%s\n", fit.name.c_str(), iou, orientation, 100 * surface,
+    std::printf("%-12s %8.3f %8.3f %12.3f %9.2f%% %10zu%s\n", fit.name.c_str(), iou, iou_bound, orientation, 100 * surface,
                 fit.views, fully_seen ? "" : "  (not fully seen: not asserted)");
     if (!fully_seen) continue;
     ++checked;
-    EXPECT_GE(iou, 0.85) << fit.name;
+    EXPECT_GE(iou, iou_bound) << fit.name;
     EXPECT_LE(orientation, 1.10) << fit.name;
     EXPECT_GE(surface, 0.99) << fit.name;
   }

@@ -1,5 +1,9 @@
-# Install the already-built tree into a scratch prefix, then configure, build and run a consumer
-# project against it with find_package(tangent).
+# Install the already-built tree into a scratch prefix, then configure, build and run two consumer
+# projects against it:
+#  - consumer/: find_package(tangent) with every component (constraints, calib, perception);
+#  - robot_process/: find_package(tangent COMPONENTS constraints), configured with OpenCV, PNG,
+#    PCL and assimp disabled (CMAKE_DISABLE_FIND_PACKAGE_*), so the package must not look them up
+#    for a process that links only the filter.
 file(REMOVE_RECURSE ${WORK_DIR})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix
   RESULT_VARIABLE rc)
@@ -9,18 +13,34 @@ endif()
 if(NOT EXISTS ${WORK_DIR}/prefix/bin/tangent)
   message(FATAL_ERROR "the tangent binary was not installed")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${WORK_DIR}/build
-  -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "configuring the consumer failed (${rc})")
+file(GLOB_RECURSE installed_detail ${WORK_DIR}/prefix/include/tangent/perception/detail/*)
+if(installed_detail)
+  message(FATAL_ERROR "perception's internal headers were installed: ${installed_detail}")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "building the consumer failed (${rc})")
-endif()
-execute_process(COMMAND ${WORK_DIR}/build/consumer ${SOURCE_DIR}/data/samples/constraints.yaml
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-message(STATUS "${out}")
-if(rc OR NOT out MATCHES "boxes: 2")
-  message(FATAL_ERROR "the consumer did not run (${rc}): ${out}")
-endif()
+
+function(build_and_run name)
+  cmake_parse_arguments(C "" "EXPECT" "CONFIGURE_ARGS;RUN_ARGS" ${ARGN})
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/${name} -B ${WORK_DIR}/${name}
+    -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix ${C_CONFIGURE_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "configuring ${name} failed (${rc}):\n${out}\n${err}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/${name} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+    ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "building ${name} failed (${rc}):\n${out}\n${err}")
+  endif()
+  execute_process(COMMAND ${WORK_DIR}/${name}/${name} ${C_RUN_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+    ERROR_VARIABLE err)
+  message(STATUS "${name}: ${out}")
+  if(rc OR NOT out MATCHES "${C_EXPECT}")
+    message(FATAL_ERROR "${name} did not run (${rc}): ${out}${err}")
+  endif()
+endfunction()
+
+build_and_run(consumer EXPECT "boxes: 2" RUN_ARGS ${SOURCE_DIR}/data/samples/constraints.yaml)
+build_and_run(robot_process EXPECT "steps: 2000"
+  CONFIGURE_ARGS -DCMAKE_DISABLE_FIND_PACKAGE_OpenCV=TRUE -DCMAKE_DISABLE_FIND_PACKAGE_PNG=TRUE
+                 -DCMAKE_DISABLE_FIND_PACKAGE_PCL=TRUE -DCMAKE_DISABLE_FIND_PACKAGE_assimp=TRUE
+  RUN_ARGS ${SOURCE_DIR}/data/robots/fr3/fr3.yaml ${SOURCE_DIR}/data/samples/constraints.yaml
+           ${SOURCE_DIR}/data/filters/pick_fr3.yaml)

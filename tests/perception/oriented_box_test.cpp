@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "../common/seeded_random.hpp"
+
 namespace tangent::perception {
 namespace {
 
@@ -490,7 +492,8 @@ TEST(OrientedBox, CornersAndContains) {
 }
 
 TEST(OrientedBox, RejectsBadInput) {
-  Matrix3Xd P = Matrix3Xd::Random(3, 20);
+  std::mt19937 rng(11);
+  Matrix3Xd P = tangent::testing::uniformMatrix(rng, 3, 20);
   EXPECT_FALSE(fitBox(Matrix3Xd(3, 0)).ok());
   P(1, 7) = std::numeric_limits<double>::quiet_NaN();
   P(2, 9) = std::numeric_limits<double>::infinity();
@@ -500,7 +503,7 @@ TEST(OrientedBox, RejectsBadInput) {
   EXPECT_NE(bad.message().find("2 non-finite"), std::string::npos) << bad.message();
   EXPECT_EQ(pcaBox(P).volume(), 0.0);
 
-  const Matrix3Xd good = Matrix3Xd::Random(3, 20);
+  const Matrix3Xd good = tangent::testing::uniformMatrix(rng, 3, 20);
   auto expectOptionError = [&](BoxFitOptions options, const std::string& key) {
     const auto result = fitBox(good, options);
     ASSERT_FALSE(result.ok()) << key;

@@ -8,6 +8,8 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters sample_co
 tangent_add_test(perception_tests
   SOURCES ${PERCEPTION_TEST_SOURCES}
   LIBS tangent::perception ${PCL_LIBRARIES})
+# scene_yaml_test.cpp tests perception's internal scene.yaml pieces
+target_include_directories(perception_tests PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
 target_include_directories(perception_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(perception_tests PRIVATE ${PCL_DEFINITIONS})
 

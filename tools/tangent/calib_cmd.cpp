@@ -24,10 +24,31 @@ namespace fs = std::filesystem;
 
 // ---- small helpers
 
+// every problem, one "tangent: error: FILE:LINE:COLUMN: key: why" line each, and exit 1
+[[noreturn]] void failAll(const Diagnostics& errors) {
+  std::string lines;
+  for (const auto& d : errors) lines += (lines.empty() ? "" : "\ntangent: error: ") + d.str();
+  fail(lines);
+}
+
+// the value, or every problem and exit 1
 template <class T>
-T orFail(std::variant<T, FileError> v) {
-  if (const auto* e = std::get_if<FileError>(&v)) fail(e->str());
-  return std::get<T>(std::move(v));
+T orFail(Result<T> r) {
+  if (!r) failAll(r.errors());
+  return std::move(r).value();
+}
+
+// the same for a solver, whose problems name no file: they are reported at `file` (the input
+// that did not give a solution), as "FILE:0:0: why"
+template <class T>
+T orFailAt(Result<T> r, const std::string& file) {
+  if (!r) {
+    Diagnostics errors = r.errors();
+    for (auto& d : errors)
+      if (d.file.empty()) d.file = file;
+    failAll(errors);
+  }
+  return std::move(r).value();
 }
 
 std::string fmt(const char* f, double v) {
@@ -36,12 +57,19 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+// a failed write, named by the option that asked for the file: "PATH:0:0: -o: why"
+[[noreturn]] void failWrite(Diagnostics errors, const std::string& option) {
+  for (auto& d : errors)
+    if (d.key.empty()) d.key = option;
+  failAll(errors);
+}
+
 void writeText(const std::string& path, const std::string& text, const std::string& option) {
-  if (const std::string why = writeTextAtomic(path, text); !why.empty()) fail(path + ":0:0: " + option + ": " + why);
+  if (Diagnostics errors = writeTextAtomic(path, text); !errors.empty()) failWrite(std::move(errors), option);
 }
 
 void writeImage(const std::string& path, const Image8& image, const std::string& option) {
-  if (const std::string why = writePng(path, image); !why.empty()) fail(path + ":0:0: " + option + ": " + why);
+  if (Diagnostics errors = writePng(path, image); !errors.empty()) failWrite(std::move(errors), option);
 }
 
 // refuse an output whose folder is missing before any work, not after it
@@ -65,22 +93,18 @@ std::string stemSuffixed(const std::string& path, const std::string& suffix_and_
 
 BoardSpec readBoard(const std::string& path) { return orFail(readBoardSpec(path)); }
 
-CameraModel readCamera(const std::string& path) {
-  auto r = readIntrinsics(path);
-  if (const auto* e = std::get_if<FileError>(&r)) fail(e->str());
-  return std::get<CameraModel>(r);
-}
+CameraModel readCamera(const std::string& path) { return orFail(readIntrinsics(path)); }
 
 // detection of one image file, with the decode error as the reason when it cannot be read
 BoardDetection detectFile(const BoardSpec& board, const std::string& path, const DetectOptions& options) {
-  auto img = readGrayImage(path);
-  if (const auto* e = std::get_if<FileError>(&img)) {
+  const auto img = readGrayImage(path);
+  if (!img) {
     BoardDetection d;
     d.image = path;
-    d.reason = e->message;
+    d.reason = img.error().message;
     return d;
   }
-  return detectBoard(board, std::get<Image8>(img), options, path);
+  return detectBoard(board, *img, options, path);
 }
 
 std::vector<BoardDetection> detectAll(const BoardSpec& board, const std::vector<std::string>& paths,
@@ -323,8 +347,7 @@ void runIntrinsics(const IntrinsicsCli& o) {
   options.min_views = o.min_views;
   options.fix_k3 = o.fix_k3;
   printSkipped(detections);
-  auto result = calibrateIntrinsics(board, detections, options, o.images);
-  const IntrinsicsResult cal = orFail(std::move(result));
+  const IntrinsicsResult cal = orFail(calibrateIntrinsics(board, detections, options, o.images));
   CameraModel cam = cal.camera;
   cam.name = o.name.empty() ? fs::path(o.output).stem().string() : o.name;
   std::cout << "per-view reprojection error (RMS, px):\n";
@@ -422,9 +445,7 @@ void runHandEye(const HandEyeCli& o) {
   const HandEyeSetup setup = parseSetup(o.setup);
   std::vector<HandEyeResult> results;
   for (auto m : methods) {
-    auto r = solveHandEye(setup, T_base_gripper, T_camera_board, m);
-    if (const auto* why = std::get_if<std::string>(&r)) fail(o.poses + ":0:0: " + *why);
-    results.push_back(std::get<HandEyeResult>(r));
+    results.push_back(orFailAt(solveHandEye(setup, T_base_gripper, T_camera_board, m), o.poses));
   }
   const char* x_name = setup == HandEyeSetup::kEyeInHand ? "T_gripper_camera" : "T_base_camera";
   std::cout << o.setup << ", " << T_base_gripper.size() << " views; residual = how far each view's board pose is from the mean\n";
@@ -531,9 +552,7 @@ void runExtrinsics(const ExtrinsicsCli& o) {
       views[c].detections.push_back(std::move(d));
     }
   for (const auto& v : views) printSkipped(v.detections);
-  auto r = calibrateExtrinsics(board, views, reference, o.min_shared);
-  if (const auto* why = std::get_if<std::string>(&r)) fail(o.images + ":0:0: " + *why);
-  const ExtrinsicsResult& e = std::get<ExtrinsicsResult>(r);
+  const ExtrinsicsResult e = orFailAt(calibrateExtrinsics(board, views, reference, o.min_shared), o.images);
   const Eigen::Isometry3d T_base_reference = he.X;
   std::cout << e.frames_used << " frames seen by two or more cameras; reference " << o.cameras[static_cast<std::size_t>(reference)]
             << " placed in the base frame by " << o.handeye << "\n";

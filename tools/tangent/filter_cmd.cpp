@@ -5,15 +5,17 @@
 #include <cstdio>
 #include <fstream>
 #include <algorithm>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
 
+#include "cli_common.hpp"
 #include "robot_cmd.hpp"
 #include "tangent/constraints/atacom_filter.hpp"
 #include "tangent/constraints/cartesian_policy.hpp"
 #include "tangent/constraints/constraint_set.hpp"
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_writer.hpp"
 #include "tangent/constraints/filter_config.hpp"
 #include "tangent/constraints/policy_runner.hpp"
 
@@ -105,7 +107,7 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
     file = std::move(f).value();
   }
   if (file.rows.scene_links.empty()) {
-    // the robot config's scene_links (formats.md) unless the filter config gives them
+    // the robot config's scene_links (constraints/README.md#robot-config) unless the filter config gives them
     auto config = readRobotConfig(o.robot);
     if (config.ok() && config->scene_links) file.rows.scene_links = *config->scene_links;
   }
@@ -120,8 +122,16 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   if (!row_options) return fail(row_options.errors().front().str());
   auto rows = RowSet::build(model, *robot->spheres, *scene, *row_options);
   if (!rows) return fail(rows.errors().front().str());
-  const FilterConfig config = makeConfig(file, model, o.rate_hz);
-  AtacomFilter filter(std::move(rows).value(), config);
+  auto created = AtacomFilter::create(std::move(rows).value(), makeConfig(file, model, o.rate_hz));
+  if (!created) {
+    // every problem, one line each, naming the config they came from and the field
+    const std::string from = o.config.empty() ? std::string("filter config") : o.config;
+    std::string lines;
+    for (const auto& e : created.errors()) lines += (lines.empty() ? "" : "\ntangent: error: ") + from + ": " + e.str();
+    return fail(lines);
+  }
+  AtacomFilter& filter = *created;
+  const FilterConfig& config = filter.config();
 
   // the policy side: rows at the policy rate, cut into chunks, through the runner
   if (o.interpolate != "zoh" && o.interpolate != "linear")
@@ -156,7 +166,8 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   csv << "t";
   for (const char* p : {"q_", "a_", "dq_"})
     for (int j = 0; j < n; ++j) csv << ',' << p << j;
-  csv << ",k_max,status\n";
+  // new columns go after the original ones, so readers of the older layout keep working
+  csv << ",k_max,status,scale,saturation_scale,guard_scale,touching,bq_sigma_max,touching_sigma_min\n";
   Eigen::VectorXd q = *q0, dq(n), k(filter.rows()), psi(filter.rows());
   Eigen::MatrixXd Jk(filter.rows(), n);
   RowSet probe = filter.rowSet();
@@ -178,8 +189,10 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
     const RunnerStep r = runner.step(q, t, t, dq);
     const Eigen::VectorXd& a = runner.jointAction();
     std::string status = "ok";
+    FilterStep sent = r.filter;
     if (o.unsafe) {
-      dq = a;  // the same policy action, unfiltered
+      dq = a;  // the same policy action, unfiltered: nothing was scaled
+      sent.scale = sent.saturation_scale = sent.guard_scale = 1;
     } else {
       status = toString(r.filter.status);
       scaled += r.filter.status == FilterStatus::kScaled;
@@ -194,7 +207,8 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
     for (int j = 0; j < n; ++j) csv << ',' << q[j];
     for (int j = 0; j < n; ++j) csv << ',' << a[j];
     for (int j = 0; j < n; ++j) csv << ',' << dq[j];
-    csv << ',' << km << ',' << status << '\n';
+    csv << ',' << km << ',' << status << ',' << sent.scale << ',' << sent.saturation_scale << ',' << sent.guard_scale
+        << ',' << sent.touching << ',' << sent.bq_sigma_max << ',' << sent.touching_sigma_min << '\n';
     q += dt * dq;
     ++steps;
   }
@@ -218,5 +232,40 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   out << "\nwrote " << o.output << '\n';
   return 0;
 }
+
+// ---- the `filter` command group: replay
+
+namespace {
+
+void addFilterCommand(CLI::App& app) {
+  auto* filter = app.add_subcommand("filter", "The ATACOM safety filter");
+  filter->require_subcommand(1);
+  auto* replay = filter->add_subcommand("replay", "Run the filter over a CSV of policy actions, integrating q <- q + dq dt");
+  auto replay_options = std::make_shared<ReplayOptions>();
+  replay->add_option("--robot", replay_options->robot, "robot config with a sphere cover")->required();
+  replay->add_option("--constraints", replay_options->constraints, "constraint set YAML")->required();
+  replay->add_option("--config", replay_options->config, "filter config (tangent/filter YAML); default: built-in");
+  replay->add_option("--q0", replay_options->q0, "initial joint positions \"q1,...,qn\"")->required();
+  replay->add_option("--actions", replay_options->actions, "CSV: t,a_0..a_{n-1} (rad/s) or t,vx,vy (m/s)")->required();
+  replay->add_option("--rate", replay_options->rate_hz, "control rate (Hz); default: the config's")->check(finiteRange(1.0, 20000.0));
+  replay->add_option("--policy-rate", replay_options->policy_rate_hz, "space the CSV rows at this rate instead of their t")
+      ->check(finiteRange(0.1, 20000.0));
+  replay->add_option("--chunk", replay_options->chunk, "actions per policy chunk (rows k*M .. k*M+N-1 issued at row k*M)")
+      ->check(CLI::Range(1, 1000));
+  replay->add_option("--execute", replay_options->execute, "actions of each chunk executed before the next (default: all)")
+      ->check(CLI::Range(1, 1000));
+  replay->add_option("--interpolate", replay_options->interpolate, "between policy actions: zoh (default) or linear")
+      ->check(CLI::IsMember({"zoh", "linear"}));
+  replay->add_flag("--unsafe", replay_options->unsafe, "run the same actions without the filter, for comparison");
+  replay->add_option("-o,--output", replay_options->output, "output CSV")->required();
+  replay->callback([replay_options] {
+    const int rc = tangent::tools::replay(*replay_options, std::cout, std::cerr);
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+}
+
+[[maybe_unused]] const bool registered = registerCommand("filter", addFilterCommand);
+
+}  // namespace
 
 }  // namespace tangent::tools

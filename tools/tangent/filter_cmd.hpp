@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::tools {
 

@@ -1,5 +1,10 @@
 #include "robot_cmd.hpp"
 
+#include <iostream>
+#include <memory>
+
+#include "cli_common.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -10,7 +15,7 @@
 #include <limits>
 #include <sstream>
 
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_writer.hpp"
 #include "tangent/constraints/kinematics.hpp"
 #include "tangent/constraints/robot_config.hpp"
 
@@ -284,5 +289,71 @@ Result<std::map<std::string, std::string>> simplifyRobot(const RobotModel& model
   }
   return written;
 }
+
+
+// ---- the `robot` command group: info, fk, simplify
+
+namespace {
+
+void addRobotCommand(CLI::App& app) {
+  auto* robot = app.add_subcommand("robot", "Inspect a robot model (a robot config YAML or a URDF)");
+  robot->require_subcommand(1);
+  struct Args {
+    std::string robot_path, spheres_path, q_text, base_link, tip_link, simplify_dir;
+    std::vector<std::string> package_specs;
+    bool json = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto common = [a](CLI::App* sub) {
+    sub->add_option("ROBOT", a->robot_path, "robot config (tangent/robot YAML) or URDF")->required();
+    sub->add_option("--package", a->package_specs, "package:// root as NAME=PATH (repeatable)");
+    sub->add_option("--spheres", a->spheres_path, "sphere cover to use instead of the config's");
+    sub->add_option("--base-link", a->base_link, "first link of the chain (default: config, or the URDF root)");
+    sub->add_option("--tip-link", a->tip_link, "last link of the chain (default: config, or the only leaf)");
+  };
+  auto load = [a]() {
+    std::map<std::string, std::string> packages;
+    for (const auto& spec : a->package_specs) {
+      std::string why;
+      if (!parsePackage(spec, &packages, &why)) fail(why);
+    }
+    auto loaded = loadRobot(a->robot_path, packages, a->spheres_path, a->base_link, a->tip_link);
+    if (!loaded) {
+      for (const auto& d : loaded.errors()) std::cerr << "tangent: error: " << d.str() << '\n';
+      throw CLI::RuntimeError(1);
+    }
+    return std::move(loaded).value();
+  };
+  auto* info = robot->add_subcommand("info", "Joints, limits, links, geometry and sphere counts");
+  common(info);
+  info->callback([load] { printInfo(load(), std::cout); });
+  auto* fk = robot->add_subcommand("fk", "Link poses and sphere centres in the base frame at a configuration");
+  common(fk);
+  fk->add_option("--q", a->q_text, "joint positions \"q1,...,qn\" (rad or m)")->required();
+  fk->add_flag("--json", a->json, "machine-readable output");
+  fk->callback([a, load] {
+    const auto r = load();
+    std::string why;
+    const auto q = parseJointList(a->q_text, &why);
+    if (!q) fail(why);
+    why = r.model.checkConfiguration(*q);
+    if (!why.empty()) fail("--q: " + why);
+    printFk(r, *q, a->json, std::cout);
+  });
+
+  auto* simplify = robot->add_subcommand(
+      "simplify", "Write one closed capsule mesh (OBJ, link frame) per link, enclosing its collision mesh");
+  common(simplify);
+  simplify->add_option("-o,--output", a->simplify_dir, "folder for <link>.obj")->required();
+  simplify->callback([a, load] {
+    const auto r = load();
+    auto written = simplifyRobot(r.model, a->simplify_dir, std::cout);
+    if (!written) fail(written.errors().front().str());
+  });
+}
+
+[[maybe_unused]] const bool registered = registerCommand("robot", addRobotCommand);
+
+}  // namespace
 
 }  // namespace tangent::tools

@@ -168,7 +168,7 @@ void addSceneCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "scene",
       "Scene -> constraint set: lift the masked depth of every camera into the base frame, fuse each object, "
-      "clean it, find the table, fit minimum-volume boxes and write the constraints YAML (formats.md). "
+      "clean it, find the table, fit minimum-volume boxes and write the constraints YAML (constraints/README.md#constraint-set). "
       "SCENE is a scene folder (scene.yaml) or a BOP scene folder.");
   cmd->add_option("SCENE", args->scene_path, "scene folder, its scene.yaml, or a BOP scene folder")->required();
   cmd->add_option("-o,--output", args->out_path, "constraint set to write (YAML)")->required();

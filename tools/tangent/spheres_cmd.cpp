@@ -1,5 +1,12 @@
 #include "spheres_cmd.hpp"
 
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "cli_common.hpp"
+#include "robot_cmd.hpp"
+
 #include <assimp/Exporter.hpp>
 #include <assimp/material.h>
 #include <assimp/scene.h>
@@ -11,7 +18,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_writer.hpp"
 #include "tangent/constraints/kinematics.hpp"
 
 namespace tangent::tools {
@@ -174,5 +181,90 @@ Diagnostics writeCoverView(const std::string& path, const RobotModel& model, con
   if (endsWith(path, ".glb")) return writeGlb(path, parts);
   return detail::writeTextFileAtomic(path, plyText(parts, "tangent sphere cover of " + cover.robot));
 }
+
+
+// ---- the `spheres` command
+
+namespace {
+
+void addSpheresCommand(CLI::App& app) {
+  auto* spheres = app.add_subcommand("spheres", "Sphere cover of the robot's link meshes (collision, else visual)");
+  struct Args {
+    std::string spheres_robot, spheres_out, view_path, check_path, tip_link;
+    std::vector<std::string> spheres_links, spheres_packages;
+    tangent::constraints::SphereFitOptions fit_options;
+  };
+  auto a = std::make_shared<Args>();
+  spheres->add_option("ROBOT", a->spheres_robot, "robot config (tangent/robot YAML) or URDF")->required();
+  auto* out_opt = spheres->add_option("-o,--output", a->spheres_out, "sphere cover YAML to write");
+  auto* check_opt = spheres->add_option(
+      "--check", a->check_path,
+      "instead of fitting, score an existing cover: our YAML, or a URDF with <collision><sphere> elements");
+  out_opt->excludes(check_opt);
+  spheres->add_option("--links", a->spheres_links, "links to cover (default: every link with geometry)")->delimiter(',');
+  spheres->add_option("--max-spheres-per-link", a->fit_options.max_spheres_per_link, "upper bound per link")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  spheres->add_option("--max-spheres", a->fit_options.max_spheres_total, "upper bound for the whole robot")
+      ->check(CLI::Range(1, 4096))->capture_default_str();
+  spheres->add_option("--tolerance", a->fit_options.tolerance_m, "coverage tolerance of the check (m)")
+      ->check(finiteRange(0.0, 0.1))->capture_default_str();
+  spheres->add_option("--max-edge", a->fit_options.max_edge_m, "mesh subdivision edge (m)")
+      ->check(finiteRange(1e-4, 0.1))->capture_default_str();
+  spheres->add_option("--package", a->spheres_packages, "package:// root as NAME=PATH (repeatable)");
+  spheres->add_option("--tip-link", a->tip_link, "last link of the chain, for a URDF that branches");
+  spheres->add_option("--view", a->view_path, "also write a picture of meshes and spheres, .glb or .ply (mid-range pose)");
+  spheres->callback([a] {
+    // refuse a bad picture name before minutes of work, not after
+    if (!a->view_path.empty() && !isViewFile(a->view_path))
+      fail("--view " + a->view_path + ": the picture must be a .ply or .glb file");
+    std::map<std::string, std::string> packages;
+    for (const auto& spec : a->spheres_packages) {
+      std::string why;
+      if (!parsePackage(spec, &packages, &why)) fail(why);
+    }
+    auto loaded = loadRobot(a->spheres_robot, packages, "", "", a->tip_link, /*use_config_spheres=*/false);
+    if (!loaded) fail(loaded.errors().front().str());
+    const auto& model = loaded->model;
+    if (!a->check_path.empty()) {
+      const bool urdf = a->check_path.size() > 5 && a->check_path.substr(a->check_path.size() - 5) == ".urdf";
+      auto cover = urdf ? tangent::constraints::coverFromUrdfSpheres(a->check_path)
+                        : tangent::constraints::readSphereCover(a->check_path);
+      if (!cover) fail(cover.errors().front().str());
+      auto scored = tangent::constraints::scoreCover(model, *cover, a->fit_options);
+      if (!scored) fail(scored.errors().front().str());
+      printCoverTable(*scored, a->fit_options.tolerance_m, std::cout);
+      return;
+    }
+    if (a->spheres_out.empty()) fail("give -o FILE (or --check COVER)");
+    a->fit_options.links = a->spheres_links;
+    std::optional<Progress> progress;  // the link count is known once fitting starts
+    a->fit_options.progress = [&progress](int done, int total, const std::string& link) {
+      if (!progress) progress.emplace(total);
+      progress->step(done, "fitted " + link);
+    };
+    auto fit = tangent::constraints::fitRobot(model, a->fit_options);
+    progress.reset();
+    if (!fit) fail(fit.errors().front().str());
+    for (const auto& w : fit->warnings) std::cerr << "warning: " << w << '\n';
+    printCoverTable(fit->stats, a->fit_options.tolerance_m, std::cout);
+    if (auto errors = tangent::constraints::saveSphereCover(fit->cover, a->spheres_out); !errors.empty())
+      fail(errors.front().str());
+    std::cout << "wrote " << a->spheres_out << '\n';
+    if (!a->view_path.empty()) {
+      Eigen::VectorXd q(model.dof());
+      for (int i = 0; i < model.dof(); ++i) {
+        const auto& l = model.limits()[static_cast<std::size_t>(i)];
+        q[i] = std::isfinite(l.lower + l.upper) ? (l.lower + l.upper) / 2 : 0.0;
+      }
+      if (auto errors = writeCoverView(a->view_path, model, fit->cover, q); !errors.empty())
+        fail(errors.front().str());
+      std::cout << "wrote " << a->view_path << '\n';
+    }
+  });
+}
+
+[[maybe_unused]] const bool registered = registerCommand("spheres", addSpheresCommand);
+
+}  // namespace
 
 }  // namespace tangent::tools

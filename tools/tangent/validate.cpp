@@ -1,5 +1,10 @@
 #include "validate.hpp"
 
+#include <iostream>
+#include <memory>
+
+#include "cli_common.hpp"
+
 #include <filesystem>
 
 #include "tangent/calib/board.hpp"
@@ -8,7 +13,7 @@
 #include "tangent/calib/poses.hpp"
 #include "tangent/constraints.hpp"
 #include "tangent/constraints/filter_config.hpp"
-#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/core/yaml_reader.hpp"
 #include "tangent/perception/scene_description.hpp"
 #include "tangent/render/render.hpp"
 
@@ -101,24 +106,18 @@ Diagnostics validateFile(const std::string& path_in, std::string* kind) {
   } else if (format == render::kTruthFormat) {
     auto r = render::parseGroundTruth(*text, path);
     if (!r) return r.errors();
-  } else if (format == "tangent/board" || format == "tangent/poses" || format == "tangent/handeye") {
-    const calib::FileError* e = nullptr;
-    const auto board = format == "tangent/board" ? calib::parseBoardSpec(*text, path)
-                                                 : std::variant<calib::BoardSpec, calib::FileError>(calib::BoardSpec{});
-    const auto poses = format == "tangent/poses" ? calib::parsePoses(*text, path)
-                                                 : std::variant<std::vector<calib::RobotPose>, calib::FileError>(
-                                                       std::vector<calib::RobotPose>{});
-    const auto handeye = format == "tangent/handeye"
-                             ? calib::parseHandEye(*text, path)
-                             : std::variant<calib::HandEyeCalibration, calib::FileError>(calib::HandEyeCalibration{});
-    if (!e) e = std::get_if<calib::FileError>(&board);
-    if (!e) e = std::get_if<calib::FileError>(&poses);
-    if (!e) e = std::get_if<calib::FileError>(&handeye);
-    if (e) return {{e->file, e->line, e->column, e->key, e->message}};
+  } else if (format == "tangent/board") {
+    auto r = calib::parseBoardSpec(*text, path);
+    if (!r) return r.errors();
+  } else if (format == "tangent/poses") {
+    auto r = calib::parsePoses(*text, path);
+    if (!r) return r.errors();
+  } else if (format == "tangent/handeye") {
+    auto r = calib::parseHandEye(*text, path);
+    if (!r) return r.errors();
   } else if (format == "tangent/camera" || intrinsics_like) {
-    const auto r = calib::parseIntrinsics(*text, path);
-    if (const auto* e = std::get_if<calib::FileError>(&r))
-      return {{e->file, e->line, e->column, e->key, e->message}};
+    auto r = calib::parseIntrinsics(*text, path);
+    if (!r) return r.errors();
   } else {
     return {{path, lineOf(*text, "format"), 1, "format",
              "unknown format '" + format +
@@ -128,5 +127,43 @@ Diagnostics validateFile(const std::string& path_in, std::string* kind) {
   }
   return {};
 }
+
+
+// ---- the `validate` command
+
+namespace {
+
+void addValidateCommand(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> files;
+    bool verbose = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* validate = app.add_subcommand(
+      "validate",
+      "Check scene, constraint-set, sphere-cover, robot-config and camera files against the file "
+      "formats. Prints `ok`, or one line per problem as FILE:LINE:COLUMN: key.path: what is wrong. "
+      "Exit 0 only when every file is valid.");
+  validate->add_option("FILE", a->files, "files to check (a scene folder means its scene.yaml)")
+      ->required();
+  validate->add_flag("-v,--verbose", a->verbose, "also print the detected format of each valid file");
+  validate->callback([a] {
+    bool all_ok = true;
+    for (const auto& f : a->files) {
+      std::string kind;
+      const auto problems = validateFile(f, &kind);
+      for (const auto& p : problems) std::cout << p.str() << '\n';
+      if (!problems.empty()) all_ok = false;
+      if (problems.empty() && a->verbose) std::cout << f << ": " << kind << '\n';
+    }
+    if (all_ok) std::cout << "ok\n";
+    throw CLI::RuntimeError(all_ok ? 0 : 1);
+  });
+
+}
+
+[[maybe_unused]] const bool registered = registerCommand("validate", addValidateCommand);
+
+}  // namespace
 
 }  // namespace tangent::tools

@@ -1,9 +1,9 @@
 #pragma once
-// `tangent validate`: check any of our files against formats.md.
+// `tangent validate`: check any of our files against README.md#file-formats.
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::tools {
 

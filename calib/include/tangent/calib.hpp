@@ -9,5 +9,6 @@
 #include "tangent/calib/handeye.hpp"
 #include "tangent/calib/image.hpp"
 #include "tangent/calib/intrinsics.hpp"
+#include "tangent/calib/pose_math.hpp"
 #include "tangent/calib/poses.hpp"
 #include "tangent/calib/synthetic.hpp"

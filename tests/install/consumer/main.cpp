@@ -2,6 +2,7 @@
 #include <tangent/calib.hpp>
 #include <tangent/constraints.hpp>
 #include <tangent/perception.hpp>
+#include <tangent/robot_tools.hpp>
 
 #include <iostream>
 

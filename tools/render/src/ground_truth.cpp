@@ -2,7 +2,7 @@
 #include <set>
 
 #include "spec_io.hpp"
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_writer.hpp"
 #include "tangent/render/render.hpp"
 
 namespace tangent::render {

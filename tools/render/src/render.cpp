@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "random.hpp"
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_writer.hpp"
 
 namespace tangent::render {
 namespace {

@@ -9,7 +9,7 @@
 #include "random.hpp"
 #include "spec_io.hpp"
 #include "tangent/constraints/mesh.hpp"
-#include "tangent/perception/detail/distortion_yaml.hpp"
+#include "detail/scene_yaml.hpp"  // perception/src: shared with scene.yaml
 #include "tangent/render/render.hpp"
 
 namespace tangent::render {
@@ -95,34 +95,12 @@ std::optional<RenderObject> readObject(YamlReader& r, const YamlNode& n, const T
   checkKeys(r, n, keys);
   RenderObject o;
   o.colour_rgb = defaultColour(index);
-  const YamlNode id = r.required(n, "id");
-  if (auto v = r.integer(id)) {
-    if (*v < 1 || *v > 65535) {
-      r.error(id, "must be between 1 and 65535 (0 is the background), got " + std::to_string(*v));
-    } else {
-      o.id = *v;
-    }
-  }
-  if (auto name = r.optional(n, "name"); name.present()) {
-    if (auto v = r.string(name)) o.name = *v;
-  } else {
-    o.name = "obj_" + std::to_string(o.id);
-  }
-  if (auto role = r.optional(n, "role"); role.present()) {
-    if (auto v = r.string(role)) {
-      if (*v == "obstacle") {
-        o.role = perception::ObjectRole::kObstacle;
-      } else if (*v == "target") {
-        o.role = perception::ObjectRole::kTarget;
-      } else if (*v == "ignore") {
-        o.role = perception::ObjectRole::kIgnore;
-      } else {
-        r.error(role, "unknown role '" + *v + "' (expected obstacle, target or ignore)");
-      }
-    }
-  }
-  if (auto m = r.optional(n, "margin"); m.present())
-    if (auto v = r.nonNegative(m)) o.margin_m = *v;
+  perception::SceneObject keys_of_scene;  // id, name, role, margin: read as scene.yaml reads them
+  perception::readSceneObjectKeys(r, n, &keys_of_scene);
+  o.id = keys_of_scene.id;
+  o.name = keys_of_scene.name;
+  o.role = keys_of_scene.role;
+  o.margin_m = keys_of_scene.margin_m;
   if (auto c = r.optional(n, "colour"); c.present())
     if (auto v = readColour(r, c)) o.colour_rgb = *v;
 

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/core/yaml_reader.hpp"
 #include "tangent/render/render.hpp"
 
 namespace tangent::render::detail {

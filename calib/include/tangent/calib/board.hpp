@@ -14,11 +14,10 @@
 
 #include <memory>
 #include <string>
-#include <variant>
 #include <vector>
 
-#include "tangent/calib/camera_io.hpp"
 #include "tangent/calib/image.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::calib {
 
@@ -49,9 +48,9 @@ struct BoardSpec {
 
 const char* toString(BoardType type);
 
-// `tangent/board` YAML
-std::variant<BoardSpec, FileError> parseBoardSpec(const std::string& text, const std::string& filename);
-std::variant<BoardSpec, FileError> readBoardSpec(const std::string& path);
+// `tangent/board` YAML; every problem names file:line:column:key
+Result<BoardSpec> parseBoardSpec(const std::string& text, const std::string& filename);
+Result<BoardSpec> readBoardSpec(const std::string& path);
 // `print_note` is appended as YAML comments (how to print the picture at true scale)
 std::string writeBoardSpec(const BoardSpec& spec, const std::string& print_note = "");
 

@@ -7,12 +7,12 @@
 #include <Eigen/Geometry>
 
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "tangent/calib/board.hpp"
 #include "tangent/calib/camera_model.hpp"
 #include "tangent/calib/detection.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::calib {
 
@@ -29,9 +29,9 @@ struct ExtrinsicsResult {
   int frames_used = 0;                                // frames seen by at least two cameras
 };
 
-// The error is a sentence (which camera is not connected, how many shared frames it has).
-std::variant<ExtrinsicsResult, std::string> calibrateExtrinsics(const BoardSpec& board,
-                                                               const std::vector<CameraViews>& cameras,
-                                                               int reference, int min_shared_frames = 3);
+// An error is a Diagnostic without a file (no file is involved): its message is a sentence saying
+// which camera is not connected and how many shared frames it has.
+Result<ExtrinsicsResult> calibrateExtrinsics(const BoardSpec& board, const std::vector<CameraViews>& cameras,
+                                             int reference, int min_shared_frames = 3);
 
 }  // namespace tangent::calib

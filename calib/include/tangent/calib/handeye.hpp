@@ -12,10 +12,9 @@
 #include <Eigen/Geometry>
 
 #include <string>
-#include <variant>
 #include <vector>
 
-#include "tangent/calib/camera_io.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::calib {
 
@@ -43,12 +42,10 @@ struct HandEyeResult {
 // about one axis only, leaves part of X unobservable).
 std::string checkHandEyeMotion(const std::vector<Eigen::Isometry3d>& T_base_gripper, HandEyeSetup setup);
 
-// Needs at least 3 views (paired T_base_gripper[i] and T_camera_board[i]). The error is a
-// sentence naming what is wrong.
-std::variant<HandEyeResult, std::string> solveHandEye(HandEyeSetup setup,
-                                                     const std::vector<Eigen::Isometry3d>& T_base_gripper,
-                                                     const std::vector<Eigen::Isometry3d>& T_camera_board,
-                                                     HandEyeMethod method);
+// Needs at least 3 views (paired T_base_gripper[i] and T_camera_board[i]). An error is a
+// Diagnostic without a file (no file is involved) whose message is a sentence naming what is wrong.
+Result<HandEyeResult> solveHandEye(HandEyeSetup setup, const std::vector<Eigen::Isometry3d>& T_base_gripper,
+                                   const std::vector<Eigen::Isometry3d>& T_camera_board, HandEyeMethod method);
 
 // rotation angle (degrees) and translation distance (mm) between two poses
 double rotationDifferenceDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
@@ -73,7 +70,7 @@ struct HandEyeCalibration {
   double rms_rotation_deg = 0, rms_translation_mm = 0;
 };
 std::string writeHandEye(const HandEyeCalibration& calibration);
-std::variant<HandEyeCalibration, FileError> parseHandEye(const std::string& text, const std::string& filename);
-std::variant<HandEyeCalibration, FileError> readHandEye(const std::string& path);
+Result<HandEyeCalibration> parseHandEye(const std::string& text, const std::string& filename);
+Result<HandEyeCalibration> readHandEye(const std::string& path);
 
 }  // namespace tangent::calib

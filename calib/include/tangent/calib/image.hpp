@@ -4,10 +4,9 @@
 
 #include <cstdint>
 #include <string>
-#include <variant>
 #include <vector>
 
-#include "tangent/calib/camera_io.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::calib {
 
@@ -30,17 +29,18 @@ struct Image8 {
   bool empty() const { return pixels.empty(); }
 };
 
-// Any format OpenCV decodes (PNG, JPEG, BMP, TIFF), converted to grey.
-std::variant<Image8, FileError> readGrayImage(const std::string& path);
+// Any format OpenCV decodes (PNG, JPEG, BMP, TIFF), converted to grey. Errors name the file.
+Result<Image8> readGrayImage(const std::string& path);
 
 // Writes a PNG through a temporary file in the same folder and a rename: either the whole new
-// file or the old state, never a partial file. Returns an empty string or the reason.
-std::string writePng(const std::string& path, const Image8& image);
+// file or the old state, never a partial file. Empty when written, else why not (naming `path`).
+Diagnostics writePng(const std::string& path, const Image8& image);
 
 // Same guarantee for text files.
-std::string writeTextAtomic(const std::string& path, const std::string& text);
+Diagnostics writeTextAtomic(const std::string& path, const std::string& text);
 
-// The photos of a calibration run: regular files with an image extension, sorted by name.
-std::variant<std::vector<std::string>, FileError> listImages(const std::string& dir);
+// The photos of a calibration run: regular files with an image extension, sorted by name; no
+// such folder, or no image in it, is an error naming the folder.
+Result<std::vector<std::string>> listImages(const std::string& dir);
 
 }  // namespace tangent::calib

@@ -6,13 +6,12 @@
 #include <Eigen/Geometry>
 
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "tangent/calib/board.hpp"
-#include "tangent/calib/camera_io.hpp"
 #include "tangent/calib/camera_model.hpp"
 #include "tangent/calib/detection.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::calib {
 
@@ -37,12 +36,10 @@ struct IntrinsicsResult {
   std::vector<ViewResidual> views;
 };
 
-// `views` are the usable detections (ok == true), all of one width x height; `source` names the
-// image folder in errors.
-std::variant<IntrinsicsResult, FileError> calibrateIntrinsics(const BoardSpec& board,
-                                                              const std::vector<BoardDetection>& views,
-                                                              const IntrinsicsOptions& options,
-                                                              const std::string& source);
+// `views` are the usable detections (ok == true), all of one width x height. An error names the
+// image (BoardDetection::image) it is about, or else `source` (the image folder), at line 0.
+Result<IntrinsicsResult> calibrateIntrinsics(const BoardSpec& board, const std::vector<BoardDetection>& views,
+                                             const IntrinsicsOptions& options, const std::string& source);
 
 // Where the board corners fell over the image area, one colour per view, over a faint grid, so
 // gaps in coverage (usually the image corners, where distortion is strongest) are obvious.

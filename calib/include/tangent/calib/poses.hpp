@@ -10,10 +10,9 @@
 #include <Eigen/Geometry>
 
 #include <string>
-#include <variant>
 #include <vector>
 
-#include "tangent/calib/camera_io.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::calib {
 
@@ -24,8 +23,8 @@ struct RobotPose {
   int column = 0;
 };
 
-std::variant<std::vector<RobotPose>, FileError> parsePoses(const std::string& text, const std::string& filename);
-std::variant<std::vector<RobotPose>, FileError> readPoses(const std::string& path);
+Result<std::vector<RobotPose>> parsePoses(const std::string& text, const std::string& filename);
+Result<std::vector<RobotPose>> readPoses(const std::string& path);
 std::string writePoses(const std::vector<RobotPose>& poses);
 
 }  // namespace tangent::calib

@@ -1,15 +1,13 @@
 #pragma once
 // ATACOM: acting on the tangent space of the constraint manifold (Liu, Tateo, Peters et al.,
-// CoRL 2021; T-RO 2024), as specified in docs/atacom.md. The fast form of §3: a triangular
+// CoRL 2021; T-RO 2024), as specified in constraints/README.md#the-atacom-filter. The fast form of §3: a triangular
 // factor R of the stacked (n + m) x n matrix [I; D^-1 H] and one SVD of R per step, O(m n^2).
 // Nothing here allocates after construction.
 
 #include <Eigen/Core>
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 
-#include <string>
+#include <limits>
+#include <memory>
 
 namespace tangent::constraints {
 
@@ -44,6 +42,12 @@ double slackDerivative(SlackFunction f, double mu, double beta, double tau, doub
 class AtacomCore {
  public:
   AtacomCore(int dof, int rows);
+  ~AtacomCore();
+  AtacomCore(AtacomCore&&) noexcept;
+  AtacomCore& operator=(AtacomCore&&) noexcept;
+  AtacomCore(const AtacomCore& other);
+  AtacomCore& operator=(const AtacomCore& other);
+
   int dof() const { return n_; }
   int rows() const { return m_; }
 
@@ -59,31 +63,32 @@ class AtacomCore {
   double sigmaMax() const { return sigma_max_; }
   // rows that went through the reflections at the last solve (the rest were summed)
   int nearRows() const { return m_near_; }
-
-  // buffers shared with the factorisation helper (internal)
-  struct Work {
-    Eigen::MatrixXd Ft;  // n x m: columns D^-1 h_i of the far rows
-    Eigen::VectorXd rf;  // m: D^-1 (ψ + λ_c c)_i of the far rows
-    Eigen::MatrixXd S;   // (n + m) x n: [R_0; D^-1 H_near]
-    Eigen::VectorXd y;   // n + m: its right-hand side
-  };
+  // The touching rows of the last solve (k > -τ, violated ones included) and the smallest singular
+  // value of their H = J_k G (m_t x n, rows in the units of k per unit of normalised action: m/s
+  // for sphere rows at full joint speed), over its min(m_t, n) singular values. Small when the
+  // touching rows are (nearly) dependent or one cannot be moved off at this q: a kinematic
+  // singularity (constraints/README.md#when-the-tangent-basis-collapses), where error correction
+  // has no direction to push along. From the
+  // eigenvalues of H^T H, so resolved down to about 1e-8 of H's largest singular value; +infinity
+  // when no row touches.
+  int touchingRows() const { return m_touching_; }
+  double touchingSigmaMin() const { return touching_sigma_min_; }
 
  private:
-  int n_, m_, m_near_ = 0;
-  Work w_;
-  // the factorisation for n != 7 (n = 7 uses fixed-size matrices on the stack)
-  Eigen::MatrixXd M_, R_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
-  Eigen::VectorXd z_, x_, t_;
-  double sigma_min_ = 1, sigma_max_ = 1;
+  // buffers and solvers sized at construction (atacom.cpp), kept out of this header; copies
+  // copy them, solve() allocates nothing
+  struct Work;
+  int n_, m_, m_near_ = 0, m_touching_ = 0;
+  std::unique_ptr<Work> w_;
+  double sigma_min_ = 1, sigma_max_ = 1, touching_sigma_min_ = std::numeric_limits<double>::infinity();
 };
 
 // §2 step 10: keep |u|_inf <= 1. Scales the tangential part by the largest s in [0, 1] with
 // u_aux + s t in the box; when u_aux alone is outside, scales the whole vector (direction kept).
 // Returns 0 when nothing was scaled, 1 when the tangent part was scaled, 2 when everything was.
+// `factor` (optional) receives the factor applied: s (1 when nothing was scaled), or for 2 the
+// uniform 1 / |u_aux + u_tangent|_inf (1 when that is already inside the box).
 int saturate(const Eigen::Ref<const Eigen::VectorXd>& u_aux, const Eigen::Ref<const Eigen::VectorXd>& u_tangent,
-             Eigen::Ref<Eigen::VectorXd> u_out);
+             Eigen::Ref<Eigen::VectorXd> u_out, double* factor = nullptr);
 
 }  // namespace tangent::constraints

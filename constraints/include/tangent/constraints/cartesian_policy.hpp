@@ -1,5 +1,5 @@
 #pragma once
-// A Cartesian-velocity policy mapped to joint velocities (atacom.md §1: "a Cartesian-velocity
+// A Cartesian-velocity policy mapped to joint velocities (constraints/README.md#cartesian-policies: "a Cartesian-velocity
 // policy (the air hockey policy outputs end-effector x-y velocity) is first mapped to joint
 // velocity by damped least-squares IK").
 //

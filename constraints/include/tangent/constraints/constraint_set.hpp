@@ -1,5 +1,5 @@
 #pragma once
-// The constraint set: what perception hands to the filter (formats.md, "Constraint set").
+// The constraint set: what perception hands to the filter (constraints/README.md#constraint-set).
 // Pure data in the robot base frame; metres, radians, seconds.
 
 #include <Eigen/Core>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::constraints {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "tangent/constraints/atacom_filter.hpp"
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/constraints/rows.hpp"
 
 namespace tangent::constraints {
@@ -34,7 +34,15 @@ Result<FilterFile> readFilterFile(const std::string& path);
 Result<RowSetOptions> rowOptions(const FilterFile& file, const RobotModel& model, const SphereCover& cover);
 
 // The FilterConfig for `model` at `rate_hz` (0: the file's rate): G from the URDF limits,
-// λ_c = rate unless the file gives it.
+// λ_c = rate unless the file gives it. Not checked here: AtacomFilter::create() validates it.
 FilterConfig makeConfig(const FilterFile& file, const RobotModel& model, double rate_hz = 0);
+
+// Every problem of `config` for an arm with `dof` joints, one Diagnostic per field, its key the
+// field ("dt_s", "atacom.tau", "beta_scene", "v_max", "guard_gamma", ...) and its message the rule
+// with the value found ("must be in (0, 1), got 1"; "has 6 entries, the robot has 7 joints").
+// Empty v_max / a_max pass (AtacomFilter::create() fills them). The rules: dt_s, every β,
+// atacom.slack_velocity, atacom.lambda_c and stale_after_s finite > 0; atacom.tau in (0, 1);
+// guard_gamma in [0, 1); guard_curvature finite >= 0; v_max and a_max dof entries, each finite > 0.
+Diagnostics validate(const FilterConfig& config, int dof);
 
 }  // namespace tangent::constraints

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/constraints/robot_model.hpp"
 
 namespace tangent::constraints {

@@ -1,6 +1,6 @@
 #pragma once
-// Action chunks at the policy rate -> filter steps at the control rate (atacom.md §5, design.md
-// "PolicyRunner"). π0 on DROID sends a chunk of 10 joint-velocity actions at 15 Hz and executes 8
+// Action chunks at the policy rate -> filter steps at the control rate (constraints/README.md#the-policy-runner,
+// README.md#architecture). π0 on DROID sends a chunk of 10 joint-velocity actions at 15 Hz and executes 8
 // of them open loop; Octo in the air hockey task sends 16 at 12.5 Hz. The filter runs at 60 Hz …
 // 1 kHz and recomputes everything every step while the policy action is held or interpolated.
 //
@@ -65,7 +65,8 @@ class PolicyRunner {
   SubmitResult submit(double t_chunk_s, const Eigen::Ref<const Eigen::MatrixXd>& actions);
 
   // One control step at now_s with the robot state q measured at state_time_s; writes the safe
-  // joint velocity (rad/s) into dq_safe.
+  // joint velocity (rad/s) into dq_safe. A state_time_s after now_s (beyond kFutureTolerance_s,
+  // e.g. the two swapped) is stale, as is one older than stale_after_s.
   RunnerStep step(const Eigen::Ref<const Eigen::VectorXd>& q, double now_s, double state_time_s,
                   Eigen::Ref<Eigen::VectorXd> dq_safe);
 

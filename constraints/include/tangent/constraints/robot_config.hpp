@@ -1,5 +1,5 @@
 #pragma once
-// Robot config (formats.md, "Robot config"): which URDF, how package:// URIs resolve, the chain
+// Robot config (constraints/README.md#robot-config): which URDF, how package:// URIs resolve, the chain
 // the filter controls and the sphere cover to use.
 
 #include <map>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::constraints {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/constraints/robot_config.hpp"
 
 namespace tangent::constraints {

@@ -1,5 +1,5 @@
 #pragma once
-// The m constraint rows k(q) <= 0 for one robot and one constraint set (atacom.md §4), with
+// The m constraint rows k(q) <= 0 for one robot and one constraint set (constraints/README.md#the-constraint-rows), with
 // analytic Jacobians J_k = dk/dq and the obstacle drift ψ_z = dk/dt. Built once; evaluate()
 // allocates nothing.
 
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "tangent/constraints/constraint_set.hpp"
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/constraints/kinematics.hpp"
 #include "tangent/constraints/sphere_cover.hpp"
 
@@ -56,6 +56,9 @@ class RowSet {
 
   int rows() const { return static_cast<int>(info_.size()); }
   int dof() const { return kin_.dof(); }
+  // the robot's velocity limits (RobotModel::limits(), rad/s or m/s per joint): the filter's
+  // G = diag(v_max) when FilterConfig::v_max is left empty
+  const Eigen::VectorXd& velocityLimits() const { return velocity_limits_; }
   const std::vector<RowInfo>& info() const { return info_; }
   RowType type(int row) const { return info_[static_cast<std::size_t>(row)].type; }
   // Link names for RowInfo::link / other_link (index into RobotModel::links()).
@@ -88,6 +91,7 @@ class RowSet {
   std::vector<int> point_links_;
   std::vector<RowInfo> info_;
   std::vector<std::string> link_names_;
+  Eigen::VectorXd velocity_limits_;
   // per-step buffers
   std::vector<Eigen::Vector3d> x_;                              // sphere centres in base
   std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> J_x_;  // their Jacobians

@@ -1,5 +1,5 @@
 #pragma once
-// Sphere covers of robot links (formats.md, "Sphere cover"): spheres in each link's frame whose
+// Sphere covers of robot links (constraints/README.md#sphere-cover): spheres in each link's frame whose
 // union contains the link's mesh surface up to `tolerance_m`, on the conservative side.
 
 #include <Eigen/Core>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::constraints {
 

@@ -1,5 +1,5 @@
 #pragma once
-// Self-collision pairs from a MoveIt SRDF (atacom.md §4: "sphere pairs of non-adjacent links (pairs
+// Self-collision pairs from a MoveIt SRDF (constraints/README.md#self-collision-pairs-from-an-srdf: "sphere pairs of non-adjacent links (pairs
 // listed or derived from the SRDF's disabled pairs)"). Only <disable_collisions link1= link2=
 // reason=> is read; every error names the SRDF file and line.
 
@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/constraints/robot_model.hpp"
 #include "tangent/constraints/sphere_cover.hpp"
 

@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/perception/scene_description.hpp"
 
 namespace tangent::perception {

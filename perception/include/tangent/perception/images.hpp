@@ -1,7 +1,7 @@
 #pragma once
 // One camera's images at one frame, decoded and checked: depth in metres, instance ids, and the
 // optional colour image used only for report overlays. Readers handle every layout of
-// formats.md ("Scene folder") and BOP; no OpenCV type appears here.
+// perception/README.md#images and BOP; no OpenCV type appears here.
 
 #include <cstddef>
 #include <cstdint>
@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/perception/scene_description.hpp"
 
 namespace tangent::perception {

@@ -18,7 +18,7 @@
 
 #include <array>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::perception {
 

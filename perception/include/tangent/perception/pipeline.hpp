@@ -1,6 +1,6 @@
 #pragma once
 // The scene pipeline: views (depth + instance masks + cameras) -> per-object fused clouds in the
-// base frame -> table plane -> minimum oriented boxes -> constraint set (formats.md).
+// base frame -> table plane -> minimum oriented boxes -> constraint set (constraints/README.md#constraint-set).
 // Each stage is a function that can be tested alone; runScenePipeline chains them.
 // Frames: points are in the scene's base frame (SceneCamera::model.T_base_camera maps camera
 // points into it); metres throughout.
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "tangent/constraints/constraint_set.hpp"
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/perception/images.hpp"
 #include "tangent/perception/oriented_box.hpp"
 #include "tangent/perception/scene_description.hpp"

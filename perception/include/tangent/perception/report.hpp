@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/perception/pipeline.hpp"
 
 namespace tangent::perception {

@@ -1,5 +1,5 @@
 #pragma once
-// What a scene folder says (formats.md, "Scene folder"): cameras, frames and object roles.
+// What a scene folder says (perception/README.md#scene-description): cameras, frames and object roles.
 // Nothing here is computed from images; this is the input contract of the pipeline.
 
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "tangent/calib/camera_model.hpp"
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::perception {
 
@@ -23,7 +23,7 @@ struct SceneObject {
 
 // Where a camera's image files live, relative to SceneDescription::root_dir.
 enum class ImageLayout {
-  kSceneFolder,  // formats.md "Scene folder": <camera>/depth|masks|rgb/<frame>...
+  kSceneFolder,  // perception/README.md#scene-folder: <camera>/depth|masks|rgb/<frame>...
   kBop,          // a BOP scene: depth/<im:06d>, mask_visib/<im:06d>_<gt:06d>, rgb/ or gray/
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // The synthetic renderer: a render spec (tangent/render YAML) describes a table, cameras, objects
 // standing on the table and a depth-camera noise model; renderScene writes the scene folder of
-// formats.md ("Scene folder") that perception reads, plus ground_truth.yaml (tangent/render-truth)
+// perception/README.md#scene-folder that perception reads, plus ground_truth.yaml (tangent/render-truth)
 // for the accuracy tests. Deterministic: the same spec gives byte-identical files.
 
 #include <Eigen/Geometry>
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "tangent/calib/camera_model.hpp"
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 #include "tangent/perception/scene_description.hpp"
 #include "tangent/render/geometry.hpp"
 #include "tangent/render/png.hpp"

@@ -1,13 +1,45 @@
-#include "tangent/perception/detail/distortion_yaml.hpp"
+#include "detail/scene_yaml.hpp"
 
 #include <vector>
 
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_writer.hpp"
 
 namespace tangent::perception {
 
 using tangent::detail::YamlNode;
 using tangent::detail::YamlReader;
+
+void readSceneObjectKeys(YamlReader& r, const YamlNode& n, SceneObject* o) {
+  const YamlNode id = r.required(n, "id");
+  if (auto v = r.integer(id)) {
+    if (*v < 1 || *v > 65535) {
+      r.error(id, "must be between 1 and 65535 (0 is the background), got " + std::to_string(*v));
+    } else {
+      o->id = *v;
+    }
+  }
+  if (auto name = r.optional(n, "name"); name.present()) {
+    if (auto v = r.string(name)) o->name = *v;
+  } else {
+    o->name = "obj_" + std::to_string(o->id);
+  }
+  if (auto role = r.optional(n, "role"); role.present()) {
+    if (auto v = r.string(role)) {
+      if (*v == "obstacle") {
+        o->role = ObjectRole::kObstacle;
+      } else if (*v == "target") {
+        o->role = ObjectRole::kTarget;
+      } else if (*v == "ignore") {
+        o->role = ObjectRole::kIgnore;
+      } else {
+        r.error(role, "unknown role '" + *v + "' (expected obstacle, target or ignore)");
+      }
+    }
+  }
+  if (auto m = r.optional(n, "margin"); m.present()) {
+    if (auto v = r.nonNegative(m)) o->margin_m = *v;
+  }
+}
 
 bool readCameraDistortion(YamlReader& r, const YamlNode& n, calib::CameraModel* cam) {
   if (!r.expectMap(n)) return false;

@@ -4,6 +4,7 @@
 // (e.g. "boxes[2].rotation"), so a user can jump to it; tests pin both.
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,31 +24,52 @@ struct Diagnostic {
 
 using Diagnostics = std::vector<Diagnostic>;
 
+std::string joinDiagnostics(const Diagnostics& diagnostics);
+
+// Thrown by Result<T>::value() (and * and ->) on a Result that holds errors: reading a value
+// that is not there is a programming error, but never undefined behaviour. what() lists the
+// diagnostics.
+class BadResultAccess : public std::logic_error {
+ public:
+  explicit BadResultAccess(const Diagnostics& errors)
+      : std::logic_error("tangent::Result has no value: " + joinDiagnostics(errors)) {}
+};
+
 // Either a value or at least one diagnostic. Readers collect every problem they can find in one
 // pass instead of stopping at the first, so `tangent validate` lists them all.
 template <class T>
 class Result {
  public:
   Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit on purpose
-  Result(Diagnostics errors) : errors_(std::move(errors)) {}  // NOLINT
+  Result(Diagnostics errors) : errors_(std::move(errors)) {  // NOLINT
+    if (errors_.empty()) errors_.push_back({"", 0, 0, "", "error without a diagnostic"});
+  }
+  Result(Diagnostic error) : errors_{std::move(error)} {}  // NOLINT
 
   bool ok() const { return value_.has_value(); }
   explicit operator bool() const { return ok(); }
-  const T& value() const& { return *value_; }
-  T& value() & { return *value_; }
-  T&& value() && { return std::move(*value_); }
-  const T& operator*() const { return *value_; }
-  const T* operator->() const { return &*value_; }
+  // the value; throws BadResultAccess when there is none
+  const T& value() const& { return checked(), *value_; }
+  T& value() & { return checked(), *value_; }
+  T&& value() && { return checked(), std::move(*value_); }
+  const T& operator*() const& { return value(); }
+  T& operator*() & { return value(); }
+  const T* operator->() const { return &value(); }
+  T* operator->() { return &value(); }
+  // empty when ok()
   const Diagnostics& errors() const { return errors_; }
+  // the first diagnostic; only valid when !ok()
+  const Diagnostic& error() const { return errors_.front(); }
   // all diagnostics, one per line
   std::string message() const;
 
  private:
+  void checked() const {
+    if (!value_) throw BadResultAccess(errors_);
+  }
   std::optional<T> value_;
   Diagnostics errors_;
 };
-
-std::string joinDiagnostics(const Diagnostics& diagnostics);
 
 template <class T>
 std::string Result<T>::message() const {

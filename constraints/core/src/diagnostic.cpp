@@ -1,10 +1,14 @@
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent {
 
 std::string Diagnostic::str() const {
-  std::string out = file.empty() ? std::string("<input>") : file;
-  out += ':' + std::to_string(line) + ':' + std::to_string(column) + ": ";
+  // a problem that is not about a file (a solver that did not converge, say) has no location
+  std::string out;
+  if (!file.empty() || line > 0) {
+    out = file.empty() ? std::string("<input>") : file;
+    out += ':' + std::to_string(line) + ':' + std::to_string(column) + ": ";
+  }
   if (!key.empty()) out += key + ": ";
   out += message;
   return out;

@@ -1,4 +1,4 @@
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_writer.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/core/yaml_reader.hpp"
 
 namespace tangent::detail {
 namespace {

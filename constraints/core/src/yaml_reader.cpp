@@ -1,4 +1,4 @@
-#include "tangent/constraints/detail/yaml_reader.hpp"
+#include "tangent/core/yaml_reader.hpp"
 
 #include <Eigen/LU>
 

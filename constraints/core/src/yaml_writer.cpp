@@ -1,4 +1,4 @@
-#include "tangent/constraints/detail/yaml_writer.hpp"
+#include "tangent/core/yaml_writer.hpp"
 
 #include <array>
 #include <charconv>

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "tangent/constraints/diagnostic.hpp"
+#include "tangent/core/diagnostic.hpp"
 
 namespace tangent::detail {
 
@@ -86,7 +86,7 @@ class YamlReader {
   Diagnostics* errors_;
 };
 
-// orthonormality and determinant tolerance of every rotation we read (formats.md)
+// orthonormality and determinant tolerance of every rotation we read (constraints/README.md#common-rules)
 inline constexpr double kRotationTolerance = 1e-6;
 
 // child paths: "a" + "b" -> "a.b"; "a" + 3 -> "a[3]"
