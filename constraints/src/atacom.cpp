@@ -207,14 +207,14 @@ void AtacomCore::solve(const Eigen::Ref<const Eigen::VectorXd>& k, const Eigen::
                        const Eigen::Ref<const Eigen::VectorXd>& psi_z, const Eigen::Ref<const Eigen::VectorXd>& v_max,
                        const Eigen::Ref<const Eigen::VectorXd>& beta, const Eigen::Ref<const Eigen::VectorXd>& u_rfm,
                        const AtacomParams& p, Eigen::Ref<Eigen::VectorXd> u_aux, Eigen::Ref<Eigen::VectorXd> u_tangent) {
-  // where the slack derivative saturates at its upper clip (§2 step 4): β μ beyond this gives
+  // where the slack derivative saturates at its upper clip (constraints/README.md#slack-variables): β μ beyond this gives
   // exactly the clipped value, so the exponential need not be evaluated. The relative margin
   // keeps the shortcut strictly inside the saturated region despite rounding.
   double saturated_beta_mu = std::numeric_limits<double>::infinity();
   if (p.slack == SlackFunction::kExp) saturated_beta_mu = std::log1p(1 / (p.tau * p.slack_velocity)) * (1 + 1e-9);
   if (p.slack == SlackFunction::kSoftCorner) saturated_beta_mu = -std::log(p.tau) * (1 + 1e-9);
   const double saturated_a = p.slack == SlackFunction::kSoftCorner ? 1 / p.tau - 1 : 1 / p.tau;
-  // rows: slack, residual, slack derivative, drift (§2 steps 2-5), sorted into far and near
+  // rows: slack, residual, slack derivative, drift (constraints/README.md#one-filter-step), sorted into far and near
   Work& w = *w_;
   int mf = 0, mn = 0, mt = 0;
   w.Ht.setZero();
@@ -233,7 +233,7 @@ void AtacomCore::solve(const Eigen::Ref<const Eigen::VectorXd>& k, const Eigen::
       hh += h[j] * h[j];
     }
     if (k[i] > -p.tau) {
-      // a touching row: its h_i = (J_k G)_i joins H_t^T H_t (lower triangle), for §7's report
+      // a touching row: its h_i = (J_k G)_i joins H_t^T H_t (lower triangle), for the collapse report (constraints/README.md#when-the-tangent-basis-collapses)
       for (int j = 0; j < n_; ++j) w.h[j] = J(i, j) * v_max[j];
       for (int c2 = 0; c2 < n_; ++c2)
         for (int r2 = c2; r2 < n_; ++r2) w.Ht(r2, c2) += w.h[r2] * w.h[c2];

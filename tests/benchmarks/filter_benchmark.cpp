@@ -1,5 +1,5 @@
 // One full filter step (kinematics + rows + ATACOM + saturation + guard) on the paper's two
-// problems, and the dense form of §2 on the same rows in the same run (ratio = fast / dense).
+// problems, and the dense form (constraints/README.md#one-filter-step) on the same rows in the same run (ratio = fast / dense).
 // Run: bash tools/bench.sh  (median and max over 20 repetitions)
 #include <benchmark/benchmark.h>
 

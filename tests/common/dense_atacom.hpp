@@ -14,7 +14,7 @@ struct Dense {
   Eigen::VectorXd u_aux, u_tangent;
 };
 
-// §2 literally: J_u = [J_k G, A], x = -J_u^+ (ψ + λ_c c), B = Procrustes basis of null(J_u).
+// constraints/README.md#one-filter-step literally: J_u = [J_k G, A], x = -J_u^+ (ψ + λ_c c), B = Procrustes basis of null(J_u).
 // Scalar = long double gives a reference more precise than either double form.
 template <class Scalar = double>
 Dense denseAtacom(const Eigen::VectorXd& k, const Eigen::MatrixXd& J, const Eigen::VectorXd& psi_z,

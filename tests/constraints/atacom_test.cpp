@@ -1,4 +1,4 @@
-// The fast form (§3) against the dense form of §2 (SVD pseudo-inverse, full QR null space,
+// The fast form (constraints/README.md#the-fast-form) against the dense form (constraints/README.md#one-filter-step) (SVD pseudo-inverse, full QR null space,
 // orthogonal Procrustes) on thousands of random problems, including rows at the tolerance, more
 // touching rows than joints and singular arms.
 #include "tangent/constraints/atacom.hpp"

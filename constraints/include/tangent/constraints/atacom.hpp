@@ -15,27 +15,27 @@ enum class SlackFunction { kExp, kLinear, kSoftCorner };
 
 struct AtacomParams {
   SlackFunction slack = SlackFunction::kExp;
-  double tau = 1e-3;           // slack tolerance τ (§2 step 2)
-  double slack_velocity = 1.0;  // v_s (§2 step 4)
+  double tau = 1e-3;           // slack tolerance τ (constraints/README.md#slack-variables)
+  double slack_velocity = 1.0;  // v_s (constraints/README.md#slack-variables)
   double lambda_c = 60.0;      // error-correction gain λ_c (reference default 1/dt)
-  bool drift_clipping = true;  // ψ_i <- max(ψ_i, 0) (§2 step 5)
+  bool drift_clipping = true;  // ψ_i <- max(ψ_i, 0) (constraints/README.md#error-correction-and-drift)
 };
 
-// The per-row slack derivative a_i (§2 step 4) for slack μ and steepness β.
+// The per-row slack derivative a_i (constraints/README.md#slack-variables) for slack μ and steepness β.
 double slackDerivative(SlackFunction f, double mu, double beta, double tau, double slack_velocity);
 
-// §2 steps 2-9 for given constraint values k (m), Jacobian J_k (m x n), drift ψ_z (m),
+// Steps 2-9 of constraints/README.md#one-filter-step for given constraint values k (m), Jacobian J_k (m x n), drift ψ_z (m),
 // joint velocity scales G = diag(v_max) and normalised policy action u_rfm (n):
 //   u_aux = -M^-1 H^T D^-2 (ψ + λ_c c),  B_q = M^-1/2,  M = I + H^T D^-2 H,  H = J_k G.
 //
-// How (§3, exactly, in a cheaper order): u_aux is the least-squares solution of S x = [0; r] with
+// How (constraints/README.md#the-fast-form: exactly, in a cheaper order): u_aux is the least-squares solution of S x = [0; r] with
 // S = [I; D^-1 H], r = D^-1 (ψ + λ_c c), and M = S^T S. Rows whose rank-one term is small
 // (|h_i| / a_i <= 1, every row far from its boundary, where a_i is at or near 1/τ) are summed in
 // normal-equation form, M_far = I + Σ h_i h_i^T / a_i^2, which is well conditioned (eigenvalues
 // in [1, 1 + Σ |h_i|^2 / a_i^2]), and factored by Cholesky, M_far = R_0^T R_0. Only the remaining
 // rows, the ones whose 1/a_i reaches up to 1/τ, go through Householder reflections of the stacked
 // [R_0; D^-1 H_near] that keep its triangular top, so that the ill-conditioned part never meets
-// the normal equations (the precision issue of §3). Far rows are not skipped: every row
+// the normal equations (the precision issue in constraints/README.md#the-fast-form). Far rows are not skipped: every row
 // contributes. Then B_q u = V Σ^-1 V^T u from the SVD of the n x n factor R (or, while |R|_F <=
 // 1e3, from the eigenvectors of M = R^T R, equally precise there and cheaper). Cost O(m n^2) with
 // a small constant; fixed-size matrices for n = 7.
@@ -58,7 +58,7 @@ class AtacomCore {
              const AtacomParams& params, Eigen::Ref<Eigen::VectorXd> u_aux, Eigen::Ref<Eigen::VectorXd> u_tangent);
 
   // smallest singular value of R (sqrt of M's smallest eigenvalue, >= 1) and largest; B_q -> 0
-  // when many rows touch (atacom.md §7)
+  // when many rows touch (constraints/README.md#when-the-tangent-basis-collapses)
   double sigmaMin() const { return sigma_min_; }
   double sigmaMax() const { return sigma_max_; }
   // rows that went through the reflections at the last solve (the rest were summed)
@@ -83,7 +83,7 @@ class AtacomCore {
   double sigma_min_ = 1, sigma_max_ = 1, touching_sigma_min_ = std::numeric_limits<double>::infinity();
 };
 
-// §2 step 10: keep |u|_inf <= 1. Scales the tangential part by the largest s in [0, 1] with
+// constraints/README.md#velocity-limits-and-output-scaling: keep |u|_inf <= 1. Scales the tangential part by the largest s in [0, 1] with
 // u_aux + s t in the box; when u_aux alone is outside, scales the whole vector (direction kept).
 // Returns 0 when nothing was scaled, 1 when the tangent part was scaled, 2 when everything was.
 // `factor` (optional) receives the factor applied: s (1 when nothing was scaled), or for 2 the
