@@ -29,7 +29,7 @@ int trials() {
   return env ? std::max(1, std::atoi(env)) : 3000;
 }
 
-// Where atacom.md's 1e-7 applies and where it cannot. The 1e-7 is the dense form's own precision
+// Where the 1e-7 agreement of constraints/README.md#the-fast-form applies and where it cannot. The 1e-7 is the dense form's own precision
 // at τ = 1e-6 and holds while cond(S) = σ_max(R) / σ_min(R) <= 1e5, S = [I; D^-1 H]. Rows touching
 // at τ = 1e-6 put 1/a_i up to 1e6 into S, so cond(S) reaches ~4e6 in these trials. No double
 // precision method does better than its condition number times machine epsilon there: a

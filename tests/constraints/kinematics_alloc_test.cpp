@@ -1,4 +1,4 @@
-// Nothing on the control path allocates after construction (style.md habit 5): Kinematics,
+// Nothing on the control path allocates after construction: Kinematics,
 // RowSet::evaluate, AtacomCore::solve, AtacomFilter::step, PolicyRunner and CartesianPolicy::map,
 // each counted around 10,000 calls.
 //
