@@ -48,6 +48,69 @@ std::optional<Plane> readPlane(YamlReader& r, const YamlNode& n) {
   return p;
 }
 
+constexpr BoxSourceMethod kBoxSourceMethods[] = {
+    BoxSourceMethod::kPoints, BoxSourceMethod::kPointsAndSilhouette, BoxSourceMethod::kHull};
+
+// a share of mask pixels: a finite number in [0, 1]
+std::optional<double> readShare(YamlReader& r, const YamlNode& n) {
+  auto v = r.number(n);
+  if (v && !(*v >= 0 && *v <= 1)) {
+    r.error(n, "must be in [0, 1], got " + n.node.Scalar());
+    return std::nullopt;
+  }
+  return v;
+}
+
+// boxes[i].source: how perception made the box. Unknown keys are ignored, as everywhere.
+std::optional<BoxSource> readBoxSource(YamlReader& r, const YamlNode& n) {
+  if (!r.expectMap(n)) return std::nullopt;
+  const std::size_t before = r.errorCount();
+  BoxSource s;
+  const YamlNode method_node = r.required(n, "method");
+  std::optional<BoxSourceMethod> method;
+  if (auto v = r.string(method_node)) {
+    method = parseBoxSourceMethod(*v);
+    if (!method) {
+      std::string names;
+      for (BoxSourceMethod m : kBoxSourceMethods)
+        names += (names.empty() ? "" : ", ") + std::string(toString(m));
+      r.error(method_node, "unknown method '" + *v + "' (expected one of: " + names + ")");
+    }
+  }
+  if (method) s.method = *method;
+  const YamlNode views_node = r.required(n, "views");
+  if (auto v = r.strings(views_node)) {
+    if (v->empty()) r.error(views_node, "expected at least 1 camera name, got an empty list");
+    std::set<std::string> seen;
+    const auto items = r.items(views_node);
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      if (!seen.insert((*v)[i]).second) r.error(items[i], "duplicate view '" + (*v)[i] + "'");
+    }
+    s.views = *v;
+  }
+  const YamlNode valid_node = r.required(n, "valid_depth_share");
+  const YamlNode consistent_node = r.required(n, "consistent_depth_share");
+  const auto valid = readShare(r, valid_node);
+  const auto consistent = readShare(r, consistent_node);
+  if (valid) s.valid_depth_share = *valid;
+  if (consistent) s.consistent_depth_share = *consistent;
+  if (valid && consistent && *consistent > *valid) {
+    r.error(consistent_node, "must be <= valid_depth_share (" + detail::yamlNumber(*valid) +
+                                 "), got " + consistent_node.node.Scalar());
+  }
+  if (auto node = r.optional(n, "conservative"); node.present()) {
+    if (auto v = r.boolean(node)) {
+      s.conservative = *v;
+      // the cone of one view's mask down to the table is a hull, never a fit to points
+      if (*v && method && *method != BoxSourceMethod::kHull)
+        r.error(node, std::string("true only with method hull (a one-view hull), got method ") +
+                          toString(*method));
+    }
+  }
+  if (r.errorCount() != before) return std::nullopt;
+  return s;
+}
+
 std::optional<Box> readBox(YamlReader& r, const YamlNode& n) {
   if (!r.expectMap(n)) return std::nullopt;
   const std::size_t before = r.errorCount();
@@ -83,11 +146,27 @@ std::optional<Box> readBox(YamlReader& r, const YamlNode& n) {
       }
     }
   }
+  if (auto node = r.optional(n, "source"); node.present()) b.source = readBoxSource(r, node);
   if (r.errorCount() != before) return std::nullopt;
   return b;
 }
 
 }  // namespace
+
+const char* toString(BoxSourceMethod method) {
+  switch (method) {
+    case BoxSourceMethod::kPoints: return "points";
+    case BoxSourceMethod::kPointsAndSilhouette: return "points+silhouette";
+    case BoxSourceMethod::kHull: return "hull";
+  }
+  return "points";
+}
+
+std::optional<BoxSourceMethod> parseBoxSourceMethod(const std::string& text) {
+  for (BoxSourceMethod m : kBoxSourceMethods)
+    if (text == toString(m)) return m;
+  return std::nullopt;
+}
 
 Result<ConstraintSet> parseConstraintSet(const std::string& text, const std::string& filename) {
   Diagnostics errors;
@@ -187,8 +266,18 @@ std::string writeConstraintSet(const ConstraintSet& set) {
           .field("velocity", yamlVector(b.velocity_mps))
           .field("angular_velocity", yamlVector(b.angular_velocity_radps))
           .field("points", std::to_string(b.points))
-          .field("views", std::to_string(b.views))
-          .close();
+          .field("views", std::to_string(b.views));
+      if (b.source) {
+        // the method names are plain YAML scalars ('+' inside a plain scalar needs no quotes)
+        out.open("source")
+            .field("method", toString(b.source->method))
+            .field("views", yamlList(b.source->views))
+            .field("valid_depth_share", yamlNumber(b.source->valid_depth_share))
+            .field("consistent_depth_share", yamlNumber(b.source->consistent_depth_share))
+            .field("conservative", b.source->conservative ? "true" : "false")
+            .close();
+      }
+      out.close();
     }
     out.close();
   }

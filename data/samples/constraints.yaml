@@ -17,6 +17,7 @@ boxes:
     angular_velocity: [0, 0, 0]
     points: 1834
     views: 3
+    source: {method: points, views: [left, right, top], valid_depth_share: 0.94, consistent_depth_share: 0.9}
   - name: cereal_box
     id: 4
     center: [0.55, -0.2, 0.15]
@@ -24,3 +25,9 @@ boxes:
     size: [0.2, 0.07, 0.3]
     points: 5210
     views: 2
+    source:
+      method: points+silhouette
+      views: [right, top]
+      valid_depth_share: 0.88
+      consistent_depth_share: 0.71
+      conservative: false

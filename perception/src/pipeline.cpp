@@ -1,6 +1,7 @@
 #include "tangent/perception/pipeline.hpp"
 
 #include "tangent/core/parallel_for.hpp"
+#include "tangent/perception/multiview.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -532,7 +533,10 @@ double freeSpaceBelow(const ObjectCloud& cloud, const constraints::Plane& table,
   return tested == 0 ? 0.0 : static_cast<double>(free) / static_cast<double>(tested);
 }
 
-Result<BoxFit> fitObjectBox(const ObjectCloud& cloud, const std::optional<constraints::Plane>& table,
+namespace {
+
+// fitObjectBox without the object's margin (the silhouettes are covered before it is added).
+Result<BoxFit> fitPointsBox(const ObjectCloud& cloud, const std::optional<constraints::Plane>& table,
                             const PipelineOptions& options, bool support_occluded) {
   BoxFit fit;
   fit.id = cloud.id;
@@ -563,7 +567,7 @@ Result<BoxFit> fitObjectBox(const ObjectCloud& cloud, const std::optional<constr
       fit_points.resize(3, 2 * pts.cols());
       fit_points.leftCols(pts.cols()) = pts;
       for (Eigen::Index i = 0; i < pts.cols(); ++i) {
-        const double h = table->normal.dot(pts.col(i)) - table->offset_m;
+        const double h = table->normal.dot(pts.col(i)) - table->offset_m + options.support_depth_m;
         fit_points.col(pts.cols() + i) = pts.col(i) - h * table->normal;
       }
     }
@@ -585,16 +589,35 @@ Result<BoxFit> fitObjectBox(const ObjectCloud& cloud, const std::optional<constr
     b.center_base += b.R_base_box * ((lo + hi) / 2);
     b.size_m = hi - lo;
   }
-  b.size_m.array() += 2 * cloud.margin_m;
   fit.completed = complete;
   fit.box = b;
   return fit;
 }
 
+}  // namespace
+
+Result<BoxFit> fitObjectBox(const ObjectCloud& cloud, const std::optional<constraints::Plane>& table,
+                            const PipelineOptions& options, bool support_occluded) {
+  auto fit = fitPointsBox(cloud, table, options, support_occluded);
+  if (fit) fit->box.size_m.array() += 2 * cloud.margin_m;
+  return fit;
+}
+
+namespace {
+
+std::string percent(double share) {
+  char s[16];
+  std::snprintf(s, sizeof s, "%.0f%%", 100 * share);
+  return s;
+}
+
+}  // namespace
+
 Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::vector<View>& views,
                                      const PipelineOptions& options) {
   if (views.empty()) return Diagnostics{{scene.root_dir, 0, 0, "frames", "the scene has no views"}};
   SceneResult result;
+  for (const auto& camera : scene.cameras) result.camera_names.push_back(camera.model.name);
 
   // lift
   auto t0 = Clock::now();
@@ -609,26 +632,21 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
     cameras.push_back(&scene.cameras[view.camera_index]);
     view_pointers.push_back(&view);
   }
-  const std::vector<LiftedView> lifted = liftViews(cameras, view_pointers, options);
+  std::vector<LiftedView> lifted = liftViews(cameras, view_pointers, options);
   result.times.lift_ms = msSince(t0);
 
-  // fuse
+  // views must agree: points another camera contradicts go (perception/README.md#views-must-agree)
   t0 = Clock::now();
-  result.clouds = fuseObjects(scene, lifted);
-  result.times.fuse_ms = msSince(t0);
+  std::vector<std::size_t> camera_list;
+  for (const auto& view : views)
+    if (std::find(camera_list.begin(), camera_list.end(), view.camera_index) == camera_list.end())
+      camera_list.push_back(view.camera_index);
+  if (options.multiview_consistency && camera_list.size() > 1)
+    result.rejections = enforceConsistency(scene, views, &lifted, options);
+  const auto depth_counts = countMaskDepths(views, options);
+  result.times.consistency_ms = msSince(t0);
 
-  // clean
-  t0 = Clock::now();
-  // the largest clouds first, so that no thread starts a large one when the others are done
-  std::vector<std::size_t> by_size(result.clouds.size());
-  for (std::size_t i = 0; i < by_size.size(); ++i) by_size[i] = i;
-  std::stable_sort(by_size.begin(), by_size.end(), [&](std::size_t a, std::size_t b) {
-    return result.clouds[a].raw_points > result.clouds[b].raw_points;
-  });
-  parallelFor(by_size.size(), options.threads, [&](std::size_t i) { cleanCloud(&result.clouds[by_size[i]], options); });
-  result.times.clean_ms = msSince(t0);
-
-  // table plane
+  // table plane, from the points outside every mask
   t0 = Clock::now();
   if (options.table) {
     result.table = options.table;
@@ -657,33 +675,144 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
   }
   result.times.plane_ms = msSince(t0);
 
-  // boxes
+  // fuse; what lies on or under the table is the table's; an object only one camera sees keeps
+  // its nearest depth cluster (the rest is what its mask shows behind it)
   t0 = Clock::now();
-  // fitted in parallel, reported in cloud order
+  result.clouds = fuseObjects(scene, lifted);
+  for (auto& cloud : result.clouds) {
+    for (const auto& [id, shares] : depth_counts)
+      if (id == cloud.id) cloud.shares = shares;
+    std::vector<std::size_t> seeing;
+    for (const auto& l : lifted)
+      if (std::binary_search(l.ids.begin(), l.ids.end(), cloud.id) &&
+          std::find(seeing.begin(), seeing.end(), l.camera_index) == seeing.end())
+        seeing.push_back(l.camera_index);
+    cloud.cameras_seeing = seeing.size();
+  }
+  parallelFor(result.clouds.size(), options.threads, [&](std::size_t i) {
+    ObjectCloud& cloud = result.clouds[i];
+    if (result.table && cloud.points_base.cols() > 0) {
+      const Eigen::RowVectorXd h = result.table->normal.transpose() * cloud.points_base;
+      Eigen::Index kept = 0;
+      for (Eigen::Index c = 0; c < cloud.points_base.cols(); ++c) {
+        if (h[c] - result.table->offset_m < options.table_band_m) continue;
+        if (kept != c) cloud.points_base.col(kept) = cloud.points_base.col(c);
+        ++kept;
+      }
+      cloud.points_base.conservativeResize(3, kept);
+    }
+    if (cloud.views.size() == 1 && cloud.cameras_seeing == 1)
+      keepNearestCluster(&cloud, scene.cameras[cloud.views.front()].model, options);
+    cloud.shares.consistent_points = static_cast<std::size_t>(cloud.points_base.cols());
+  });
+  result.times.fuse_ms = msSince(t0);
+
+  // clean
+  t0 = Clock::now();
+  // the largest clouds first, so that no thread starts a large one when the others are done
+  std::vector<std::size_t> by_size(result.clouds.size());
+  for (std::size_t i = 0; i < by_size.size(); ++i) by_size[i] = i;
+  std::stable_sort(by_size.begin(), by_size.end(), [&](std::size_t a, std::size_t b) {
+    return result.clouds[a].raw_points > result.clouds[b].raw_points;
+  });
+  parallelFor(by_size.size(), options.threads, [&](std::size_t i) { cleanCloud(&result.clouds[by_size[i]], options); });
+  result.times.clean_ms = msSince(t0);
+
+  // boxes: from points where the depth holds up, from the visual hull where it does not; then
+  // grown to cover the silhouettes, and the margin added
+  t0 = Clock::now();
   const auto enough = [&](const ObjectCloud& cloud) {
     return static_cast<std::size_t>(cloud.points_base.cols()) >= options.min_points;
   };
+  const auto wantsHull = [&](const ObjectCloud& cloud) {
+    return !enough(cloud) || cloud.shares.consistent() < options.min_depth_share;
+  };
   std::vector<std::optional<Result<BoxFit>>> fits(result.clouds.size());
+  std::vector<double> hull_ms(result.clouds.size(), 0.0), cover_ms(result.clouds.size(), 0.0);
   parallelFor(result.clouds.size(), options.threads, [&](std::size_t i) {
     const ObjectCloud& cloud = result.clouds[i];
-    if (cloud.role != ObjectRole::kObstacle || !enough(cloud)) return;
-    bool occluded = false;
-    if (result.table && options.support_completion) {
-      const double lowest =
-          (result.table->normal.transpose() * cloud.points_base).minCoeff() - result.table->offset_m;
-      if (lowest > options.support_gap_m)
-        occluded = freeSpaceBelow(cloud, *result.table, scene, views) < options.free_space_fraction;
+    if (cloud.role != ObjectRole::kObstacle) return;
+    if (wantsHull(cloud) && cloud.shares.mask_pixels < options.min_points) return;
+    BoxFit fit;
+    constraints::BoxSource source;
+    source.valid_depth_share = cloud.shares.valid();
+    source.consistent_depth_share = std::min(source.valid_depth_share, cloud.shares.consistent());
+    if (wantsHull(cloud)) {
+      const auto th = Clock::now();
+      PipelineOptions serial = options;
+      serial.threads = 1;  // already one object per thread
+      auto hull = visualHull(scene, views, cloud.id, result.table, options.workspace, serial);
+      if (!hull) {
+        fits[i] = Result<BoxFit>(Diagnostic{scene.root_dir, 0, 0, "objects",
+                                            "object " + cloud.name + ": " + hull.errors().front().message});
+        return;
+      }
+      BoxFitOptions box_options;
+      box_options.method = options.box_method;
+      box_options.min_thickness_m = options.min_thickness_m;
+      if (result.table) box_options.up_base = result.table->normal;
+      auto box = fitBox(hull->samples_base, box_options);
+      if (!box) {
+        fits[i] = Result<BoxFit>(Diagnostic{scene.root_dir, 0, 0, "objects",
+                                            "object " + cloud.name + ": " + box.errors().front().message});
+        return;
+      }
+      fit.id = cloud.id;
+      fit.name = cloud.name;
+      fit.method = options.box_method;
+      fit.box = *box;
+      fit.points = static_cast<std::size_t>(cloud.points_base.cols());
+      fit.views = cloud.cameras_seeing;
+      source.method = constraints::BoxSourceMethod::kHull;
+      source.conservative = hull->constraining_cameras < 2;
+      hull_ms[i] = msSince(th);
+    } else {
+      bool occluded = false;
+      if (result.table && options.support_completion) {
+        const double lowest =
+            (result.table->normal.transpose() * cloud.points_base).minCoeff() - result.table->offset_m;
+        if (lowest > options.support_gap_m)
+          occluded = freeSpaceBelow(cloud, *result.table, scene, views) < options.free_space_fraction;
+      }
+      auto points_fit = fitPointsBox(cloud, result.table, options, occluded);
+      if (!points_fit) {
+        fits[i] = points_fit;
+        return;
+      }
+      fit = *points_fit;
+      source.method = constraints::BoxSourceMethod::kPoints;
     }
-    fits[i] = fitObjectBox(cloud, result.table, options, occluded);
+    if (options.silhouette_cover) {
+      const auto tc = Clock::now();
+      fit.silhouette_growth_m = coverSilhouettes(&fit.box, scene, views, cloud.id, options);
+      // a side that moved by more than half a millimetre: the masks shaped the box
+      if (source.method == constraints::BoxSourceMethod::kPoints && fit.silhouette_growth_m > 5e-4)
+        source.method = constraints::BoxSourceMethod::kPointsAndSilhouette;
+      cover_ms[i] = msSince(tc);
+    }
+    for (const std::size_t c : camera_list)
+      for (const auto& view : views)
+        if (view.camera_index == c && std::find(view.mask.ids.begin(), view.mask.ids.end(), cloud.id) != view.mask.ids.end()) {
+          source.views.push_back(scene.cameras[c].model.name);
+          break;
+        }
+    std::sort(source.views.begin(), source.views.end());
+    fit.box.size_m.array() += 2 * cloud.margin_m;
+    fit.source = source;
+    fits[i] = fit;
   });
+  for (std::size_t i = 0; i < result.clouds.size(); ++i) {
+    result.times.hull_ms += hull_ms[i];
+    result.times.silhouette_ms += cover_ms[i];
+  }
   for (std::size_t i = 0; i < result.clouds.size(); ++i) {
     const ObjectCloud& cloud = result.clouds[i];
     if (cloud.role != ObjectRole::kObstacle) continue;
-    if (!enough(cloud)) {
+    if (!fits[i]) {
       std::ostringstream w;
       w << "object " << cloud.name << " (id " << cloud.id << ") skipped: " << cloud.points_base.cols()
-        << " points after cleaning (" << cloud.raw_points << " lifted from " << cloud.mask_pixels
-        << " mask pixels), fewer than " << options.min_points;
+        << " points after cleaning and " << cloud.shares.mask_pixels << " mask pixels, fewer than "
+        << options.min_points << " (too small for a box of points or of its visual hull)";
       result.warnings.push_back(w.str());
       continue;
     }
@@ -691,6 +820,17 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
     if (!fit) {
       result.warnings.push_back(fit.errors().front().message);
       continue;
+    }
+    if (fit->source.method == constraints::BoxSourceMethod::kHull) {
+      std::ostringstream w;
+      w << "object " << cloud.name << " (id " << cloud.id << "): depth missing or wrong (valid "
+        << percent(fit->source.valid_depth_share) << ", consistent " << percent(fit->source.consistent_depth_share)
+        << " of " << cloud.shares.mask_pixels << " mask pixels; transparent, dark or specular?): ";
+      if (fit->source.conservative)
+        w << "bounded by the viewing cone of its mask in one camera down to the table (conservative)";
+      else
+        w << "bounded by the visual hull of its masks in " << fit->source.views.size() << " cameras";
+      result.warnings.push_back(w.str());
     }
     result.fits.push_back(*fit);
   }
@@ -731,6 +871,7 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
     b.size_m = fit.box.size_m;
     b.points = static_cast<long long>(fit.points);
     b.views = static_cast<long long>(fit.views);
+    b.source = fit.source;
     set.boxes.push_back(b);
   }
   return result;

@@ -196,11 +196,17 @@ std::string summaryTable(const SceneResult& result) {
   std::ostringstream out;
   out << std::left << std::setw(16) << "object" << std::right << std::setw(6) << "id" << std::setw(10) << "role"
       << std::setw(9) << "points" << std::setw(7) << "views" << std::setw(24) << "size (mm)" << std::setw(12)
-      << "volume (l)" << "  completion\n";
-  char size[64], volume[32], completion[64];
+      << "volume (l)" << std::setw(19) << "method" << std::setw(12) << "depth ok" << "  completion\n";
+  char size[64], volume[32], completion[64], method[32], depth[32];
   for (const auto& c : result.clouds) {
     const auto it = fits.find(c.id);
+    std::snprintf(method, sizeof method, "-");
+    // of the mask pixels: with a valid depth / with a valid depth no other view contradicted
+    std::snprintf(depth, sizeof depth, "%.0f/%.0f%%", 100 * c.shares.valid(),
+                  100 * std::min(c.shares.valid(), c.shares.consistent()));
     if (it != fits.end()) {
+      std::snprintf(method, sizeof method, "%s%s", constraints::toString(it->second->source.method),
+                    it->second->source.conservative ? " (1 cam)" : "");
       const auto& s = it->second->box.size_m;
       std::snprintf(size, sizeof size, "%.0f x %.0f x %.0f", s.x() * 1e3, s.y() * 1e3, s.z() * 1e3);
       std::snprintf(volume, sizeof volume, "%.3f", it->second->box.volume() * 1e3);
@@ -217,7 +223,25 @@ std::string summaryTable(const SceneResult& result) {
     }
     out << std::left << std::setw(16) << c.name << std::right << std::setw(6) << c.id << std::setw(10)
         << toString(c.role) << std::setw(9) << c.points_base.cols() << std::setw(7) << c.views.size()
-        << std::setw(24) << size << std::setw(12) << volume << "  " << completion << '\n';
+        << std::setw(24) << size << std::setw(12) << volume << std::setw(19) << method << std::setw(12) << depth
+        << "  " << completion << '\n';
+  }
+  // the points another camera contradicted, per object and camera pair (perception/README.md#views-must-agree)
+  if (!result.rejections.empty()) {
+    const auto camera = [&](std::size_t i) {
+      return i < result.camera_names.size() ? result.camera_names[i] : std::to_string(i);
+    };
+    out << "points another camera contradicted (object: lifted in -> contradicted by: points)";
+    std::uint32_t last = 0;
+    for (const auto& r : result.rejections) {
+      const auto name = std::find_if(result.clouds.begin(), result.clouds.end(),
+                                     [&](const ObjectCloud& c) { return c.id == r.id; });
+      if (r.id != last) out << "\n  " << (name != result.clouds.end() ? name->name : std::to_string(r.id)) << ":";
+      else out << ",";
+      last = r.id;
+      out << " " << camera(r.from_camera) << " -> " << camera(r.by_camera) << ": " << r.points;
+    }
+    out << '\n';
   }
   if (result.table) {
     char plane[160];

@@ -78,7 +78,7 @@ TEST_P(SceneGolden, ConstraintSetMatchesTheGoldenFile) {
   EXPECT_EQ(got.margin_m, golden->margin_m);
 }
 
-INSTANTIATE_TEST_SUITE_P(Bundled, SceneGolden, ::testing::Values("tabletop_3cam", "tabletop_small"));
+INSTANTIATE_TEST_SUITE_P(Bundled, SceneGolden, ::testing::Values("tabletop_3cam", "tabletop_small", "tabletop_glass_4cam"));
 
 // Against the renderer's ground truth, for objects that every camera sees well (>= 1000 visible
 // pixels in each of the three views):
@@ -151,6 +151,88 @@ TEST(SceneAccuracy, Tabletop3camBoxesMatchTheGroundTruth) {
   }
   EXPECT_GE(checked, 4);  // the scene is built so that most obstacles are seen by all cameras
 }
+
+
+// Every box covers its object (perception/README.md#every-box-covers-its-silhouettes): on the bundled
+// renders, an obstacle that two or more cameras see is contained whole: at least 99.5% of its true
+// surface inside the box (its margin removed) and no surface point more than 1 mm outside it; and
+// the boxes together grow by at most 10% over the pipeline without the multi-view stages
+// (consistency and silhouette cover off: the boxes of points alone).
+class SceneCover : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SceneCover, EveryBoxHoldsItsWholeObject) {
+  const std::string name = GetParam();
+  auto scene = perception::readSceneDescription(kScenes + name);
+  ASSERT_TRUE(scene) << scene.message();
+  auto views = perception::loadViews(*scene);
+  ASSERT_TRUE(views) << views.message();
+  auto truth = render::readGroundTruth(kScenes + name + "/ground_truth.yaml");
+  ASSERT_TRUE(truth) << truth.message();
+  perception::PipelineOptions options;
+  auto result = perception::runScenePipeline(*scene, *views, options);
+  ASSERT_TRUE(result) << result.message();
+  perception::PipelineOptions points_only = options;
+  points_only.multiview_consistency = false;
+  points_only.silhouette_cover = false;
+  points_only.support_depth_m = 0.0;
+  points_only.table_band_m = -1e9;  // today's pipeline kept every point above the table
+  auto before = perception::runScenePipeline(*scene, *views, points_only);
+  ASSERT_TRUE(before) << before.message();
+  double volume = 0, volume_before = 0;
+  int checked = 0, hulls = 0;
+  std::printf("%-14s %9s %12s %8s %20s\n", "object", "inside", "worst (mm)", "views", "method");
+  for (const auto& fit : result->fits) {
+    const auto* object = truth->findObject(fit.id);
+    ASSERT_NE(object, nullptr) << fit.name;
+    const double margin = scene->findObject(fit.id) ? scene->findObject(fit.id)->margin_m : 0.0;
+    perception::OrientedBox box = fit.box;
+    box.size_m.array() -= 2 * margin;
+    const auto samples = render::sampleSurface(*object, 20000, 7);
+    std::size_t inside = 0;
+    double worst = 0;
+    for (const auto& p : samples) {
+      const Eigen::Vector3d local = (box.R_base_box.transpose() * (p - box.center_base)).cwiseAbs() - box.size_m / 2;
+      worst = std::max(worst, local.maxCoeff());
+      inside += local.maxCoeff() <= 0 ? 1 : 0;
+    }
+    const double share = static_cast<double>(inside) / static_cast<double>(samples.size());
+    std::printf("%-14s %8.2f%% %12.2f %8zu %20s\n", fit.name.c_str(), 100 * share, 1e3 * worst, fit.views,
+                constraints::toString(fit.source.method));
+    const bool without_depth = object->material.type != render::Material::kOpaque;
+    if (without_depth) {
+      // transparent, dark, specular: their depth is not theirs, so no box of points may stand
+      // for them; seen by three or more cameras, the hull holds them whole within 2.5x their box
+      EXPECT_EQ(fit.source.method, constraints::BoxSourceMethod::kHull) << fit.name;
+      const double ratio = box.volume() / object->trueBox().volume();
+      std::printf("%-14s %9s volume %.2fx its true box\n", "", "", ratio);
+      if (fit.views >= 3) {
+        ++hulls;
+        EXPECT_GE(share, 0.995) << fit.name;
+        EXPECT_LE(worst, 0.001) << fit.name;
+        EXPECT_LE(ratio, 2.5) << fit.name;
+      }
+      continue;
+    }
+    volume += fit.box.volume();
+    for (const auto& b : before->fits)
+      if (b.id == fit.id) volume_before += b.box.volume();
+    if (fit.views < 2) continue;
+    ++checked;
+    EXPECT_GE(share, 0.995) << fit.name;
+    EXPECT_LE(worst, 0.001) << fit.name;
+  }
+  std::printf("box volume %.3f l, %.3f l without the multi-view stages (+%.1f%%)\n", 1e3 * volume, 1e3 * volume_before,
+              100 * (volume / volume_before - 1));
+  EXPECT_GE(checked, 2);
+  EXPECT_LE(volume, 1.10 * volume_before);
+  // every object the renderer made without a usable depth got a hull
+  std::size_t expected_hulls = 0;
+  for (const auto& o : truth->objects)
+    expected_hulls += o.material.type != render::Material::kOpaque && o.role == perception::ObjectRole::kObstacle ? 1 : 0;
+  EXPECT_EQ(static_cast<std::size_t>(hulls), expected_hulls);
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, SceneCover, ::testing::Values("tabletop_3cam", "tabletop_small", "tabletop_glass_4cam"));
 
 }  // namespace
 }  // namespace tangent

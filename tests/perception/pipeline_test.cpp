@@ -434,7 +434,7 @@ TEST(Pipeline, SupportCompletionExtendsBoxesOfObjectsStandingOnTheTable) {
   EXPECT_NEAR(fit->gap_to_table_m, 0.01, 1e-3);
   const auto& b = fit->box;
   const double bottom = b.center_base.z() - (b.R_base_box.transpose().col(2).cwiseAbs().dot(b.size_m)) / 2;
-  EXPECT_NEAR(bottom, 0.0, 1e-6);
+  EXPECT_NEAR(bottom, -o.support_depth_m, 1e-6);  // a little into the table (the plane's uncertainty)
   // hovering 10 cm up: not completed, the box keeps the seen extent
   auto high = cubeTopAndSides(0.10, 0.1, 300, &rng);
   auto fit_high = fitObjectBox(high, table, o);
@@ -493,8 +493,8 @@ TEST(Pipeline, RunsEndToEndAndSkipsTargetsAndSparseObjects) {
   // only the block's top (z = 0.1) is seen and nothing below it: completion takes the box down to
   // the table
   const double height = box.R_base_box.transpose().col(2).cwiseAbs().dot(box.size_m);
-  EXPECT_NEAR(height, 0.1, 1e-3);
-  EXPECT_NEAR(box.center_m.z(), 0.05, 1e-3);
+  EXPECT_NEAR(height, 0.1 + o.support_depth_m, 1e-3);  // and a little into the table
+  EXPECT_NEAR(box.center_m.z(), 0.05 - o.support_depth_m / 2, 1e-3);
   ASSERT_EQ(r->constraints.planes.size(), 1u);
   // warnings: the 4-pixel speck (id 3) and the declared but unseen ghost
   bool speck = false, ghost = false, undeclared = false;

@@ -20,7 +20,7 @@ namespace {
 
 struct SceneArgs {
   std::string scene_path, out_path, report_dir, bop_images, box_method = "min-volume", workspace, table;
-  bool no_completion = false, quiet = false;
+  bool no_completion = false, no_consistency = false, no_silhouettes = false, quiet = false;
   perception::PipelineOptions options;
 };
 
@@ -68,6 +68,8 @@ void runScene(SceneArgs& a) {
     fail("--box-method: '" + a.box_method + "' is not one of min-volume, gravity, pca");
   }
   a.options.support_completion = !a.no_completion;
+  a.options.multiview_consistency = !a.no_consistency;
+  a.options.silhouette_cover = !a.no_silhouettes;
   if (a.options.depth_min_m >= a.options.depth_max_m) fail("--depth-min must be below --depth-max");
   if (!a.workspace.empty()) {
     const auto v = parseNumbers(a.workspace, 6, "--workspace", &why);
@@ -149,9 +151,11 @@ void runScene(SceneArgs& a) {
     const auto& t = result->times;
     const double load_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     const double run_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
-    std::printf("%zu views, %zu boxes; load %.0f ms, pipeline %.1f ms (lift %.1f, fuse %.1f, clean %.1f, plane %.1f, boxes %.1f)\n",
-                views->size(), result->fits.size(), load_ms, run_ms, t.lift_ms, t.fuse_ms, t.clean_ms, t.plane_ms,
-                t.boxes_ms);
+    std::printf(
+        "%zu views, %zu boxes; load %.0f ms, pipeline %.1f ms (lift %.1f, consistency %.1f, plane %.1f, fuse %.1f, "
+        "clean %.1f, boxes %.1f: hull %.1f, silhouettes %.1f)\n",
+        views->size(), result->fits.size(), load_ms, run_ms, t.lift_ms, t.consistency_ms, t.plane_ms, t.fuse_ms,
+        t.clean_ms, t.boxes_ms, t.hull_ms, t.silhouette_ms);
     std::cout << "wrote " << a.out_path << '\n';
   }
   if (!a.report_dir.empty()) {
@@ -188,6 +192,16 @@ void addSceneCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--depth-max", args->options.depth_max_m, "farthest depth used (m)")->check(finiteRange(0.0, 100.0))
       ->capture_default_str();
+  cmd->add_flag("--no-consistency", args->no_consistency,
+                "keep points another camera contradicts (sees free space through them, or another surface there)");
+  cmd->add_option("--consistency-px", args->options.consistency_mask_px,
+                  "mask tolerance (pixels) of the multi-view consistency test")
+      ->check(CLI::Range(0, 50))->capture_default_str();
+  cmd->add_option("--min-depth-share", args->options.min_depth_share,
+                  "objects with a smaller share of mask pixels with valid, consistent depth get the visual hull of their "
+                  "masks instead of a box around their points")
+      ->check(finiteRange(0.0, 1.0))->capture_default_str();
+  cmd->add_flag("--no-silhouettes", args->no_silhouettes, "do not grow boxes until they cover the objects' masks");
   cmd->add_option("--workspace", args->workspace, "workspace box as xmin,ymin,zmin,xmax,ymax,zmax (m)");
   cmd->add_option("--table", args->table, "table plane nx,ny,nz,offset instead of detecting it");
   cmd->add_option("--threads", args->options.threads,

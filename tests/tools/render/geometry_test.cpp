@@ -156,6 +156,19 @@ TEST(RenderObject, MeshTrueBoxHoldsEveryVertexAndIsTight) {
   EXPECT_NEAR(box.R_base_box.determinant(), 1.0, 1e-12);
 }
 
+TEST(RenderObject, MaterialDefaultsAndNames) {
+  const RenderObject o;
+  EXPECT_EQ(o.material.type, Material::kOpaque);  // what every object was before materials
+  EXPECT_STREQ(toString(Material::kOpaque), "opaque");
+  EXPECT_STREQ(toString(Material::kTransparent), "transparent");
+  EXPECT_STREQ(toString(Material::kDark), "dark");
+  EXPECT_STREQ(toString(Material::kSpecular), "specular");
+  MaterialModel m;
+  EXPECT_TRUE(m == MaterialModel{});
+  m.rim_probability = 0.5;
+  EXPECT_TRUE(m != MaterialModel{});
+}
+
 TEST(RenderBoxes, IoUAnalytic) {
   TrueBox a;
   a.size_m = Eigen::Vector3d(1, 1, 1);

@@ -1,6 +1,7 @@
 // The renderer end to end: depth of known planes, masks against projected ground truth, the
 // noise model's statistics, extrinsic errors, determinism, the written scene folder read back
-// through perception, ground truth, spec errors with file:line:key, and the bundled scenes.
+// through perception, ground truth, materials (transparent, dark, specular), spec errors with
+// file:line:key, and the bundled scenes.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -311,7 +312,7 @@ TEST(RenderScene, DeterministicAndSeeded) {
 TEST(RenderScene, BundledScenesAreUpToDate) {
   // the committed renders must be what this renderer makes of their specs
   TempDir tmp;
-  for (const std::string name : {"tabletop_small", "tabletop_3cam"}) {
+  for (const std::string name : {"tabletop_small", "tabletop_3cam", "tabletop_glass_4cam"}) {
     const std::string dir = std::string(TANGENT_SOURCE_DIR) + "/data/scenes/";
     auto spec = readRenderSpec(dir + name + ".render.yaml");
     ASSERT_TRUE(spec) << spec.message();
@@ -474,6 +475,262 @@ TEST(RenderScene, FailureLeavesNoOutput) {
   EXPECT_TRUE(fs::exists(tmp / "scene/left/masks/000000.png"));
 }
 
+// Materials. A camera looks slightly down at a glass cylinder (id 1) standing in front of an
+// opaque wall (id 2), and at a box (id 3) beside it; the tests vary the two materials.
+std::string materialSpec(const std::string& glass, const std::string& box, int seed = 5) {
+  return "format: tangent/render\nversion: 1\nseed: " + std::to_string(seed) + R"(
+table: {height: 0.0, center: [0.5, 0.0], size: [1.0, 1.0]}
+floor: {height: -0.75}
+cameras:
+  - {name: cam, width: 640, height: 480, K: [800, 0, 320, 0, 800, 240, 0, 0, 1], depth_scale: 0.001,
+     look_at: {eye: [0.5, -0.6, 0.25], target: [0.52, 0.0, 0.08]}}
+objects:
+  - {id: 1, name: glass, shape: cylinder, radius: 0.05, height: 0.2, pose: {x: 0.45, y: -0.05}, material: )" +
+         glass + R"(}
+  - {id: 2, name: wall, shape: box, size: [0.3, 0.04, 0.25], pose: {x: 0.5, y: 0.2}}
+  - {id: 3, name: box, shape: box, size: [0.12, 0.12, 0.12], pose: {x: 0.68, y: -0.02, yaw_deg: 30}, material: )" +
+         box + "}\n";
+}
+
+RenderSpec without(RenderSpec spec, long long id) {
+  spec.objects.erase(std::remove_if(spec.objects.begin(), spec.objects.end(),
+                                    [&](const RenderObject& o) { return o.id == id; }),
+                     spec.objects.end());
+  return spec;
+}
+
+RenderSpec allOpaque(RenderSpec spec) {
+  for (auto& o : spec.objects) o.material = MaterialModel{};
+  return spec;
+}
+
+TEST(RenderMaterial, TransparentDepthIsWhatIsBehindItAndTheMaskIsUnchanged) {
+  const RenderSpec spec = parse(materialSpec("{type: transparent, rim: {probability: 0}, tint: 0}", "opaque"));
+  ASSERT_EQ(spec.objects[0].material.type, Material::kTransparent);
+  const CleanView view = renderClean(spec, 0);
+  const CleanView behind = renderClean(without(spec, 1), 0);  // the glass removed
+  const CleanView opaque = renderClean(allOpaque(spec), 0);   // the glass made opaque
+  EXPECT_EQ(view.ids, opaque.ids);  // the mask still holds the glass, as if it were opaque
+  EXPECT_EQ(view.visible_pixels, opaque.visible_pixels);
+  long long glass = 0, wall_behind = 0, table_behind = 0;
+  for (std::size_t i = 0; i < view.ids.size(); ++i) {
+    ASSERT_EQ(view.depth_m[i], behind.depth_m[i]) << "pixel " << i;
+    ASSERT_EQ(view.rgb[3 * i], behind.rgb[3 * i]);  // tint 0: the colour behind, untouched
+    if (view.ids[i] != 1) continue;
+    ++glass;
+    ASSERT_GT(behind.depth_m[i], opaque.depth_m[i]);  // the glass's own surface is nearer
+    wall_behind += behind.ids[i] == 2;
+    table_behind += behind.ids[i] == 0 && behind.depth_m[i] > 0;
+  }
+  EXPECT_EQ(glass, view.visible_pixels.at(1));
+  EXPECT_GT(glass, 5000);
+  EXPECT_GT(wall_behind, 1000);   // through the glass to another object
+  EXPECT_GT(table_behind, 100);   // and to the table
+  // through the whole noise model: the written depth is that of the scene without the glass
+  TempDir tmp;
+  ASSERT_TRUE(renderScene(spec, tmp / "glass", MaskLayout::kPalette, false));
+  ASSERT_TRUE(renderScene(without(spec, 1), tmp / "none", MaskLayout::kPalette, false));
+  ASSERT_TRUE(renderScene(allOpaque(spec), tmp / "opaque", MaskLayout::kPalette, false));
+  EXPECT_TRUE(readBytes(tmp.path() / "glass/cam/depth/000000.png") == readBytes(tmp.path() / "none/cam/depth/000000.png"));
+  EXPECT_TRUE(readBytes(tmp.path() / "glass/cam/masks/000000.png") == readBytes(tmp.path() / "opaque/cam/masks/000000.png"));
+  // a tint colours the glass's pixels
+  const CleanView tinted = renderClean(parse(materialSpec("{type: transparent, tint: 0.5}", "opaque")), 0);
+  long long changed = 0;
+  for (std::size_t i = 0; i < view.ids.size(); ++i) changed += view.ids[i] == 1 && tinted.rgb[3 * i] != view.rgb[3 * i];
+  EXPECT_GT(changed, glass / 2);
+}
+
+TEST(RenderMaterial, RimReturnsOnlyAtGrazingPixelsAtTheConfiguredRate) {
+  const double cos_max = 0.3, probability = 0.3;
+  const RenderSpec spec = parse(materialSpec("{type: transparent, rim: {cos_max: 0.3, probability: 0.3}}", "opaque"));
+  EXPECT_EQ(spec.objects[0].material.rim_cos_max, cos_max);
+  EXPECT_EQ(spec.objects[0].material.rim_probability, probability);
+  const CleanView view = renderClean(spec, 0);
+  const CleanView behind = renderClean(without(spec, 1), 0);
+  const calib::CameraModel& cam = spec.cameras[0].model;
+  const RenderObject& glass = spec.objects[0];
+  long long grazing = 0, returns = 0;
+  for (int v = 0; v < view.height; ++v) {
+    for (int u = 0; u < view.width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * view.width + u;
+      if (view.ids[i] != 1) {
+        ASSERT_EQ(view.depth_m[i], behind.depth_m[i]);
+        continue;
+      }
+      // the angle at which this pixel's ray meets the glass, found independently of the renderer
+      const Eigen::Vector2d xy = cam.undistortNormalized(Eigen::Vector2d(u, v));
+      const Ray ray{cam.T_base_camera.translation(), cam.T_base_camera.linear() * Eigen::Vector3d(xy.x(), xy.y(), 1.0)};
+      const auto hit = glass.intersect(ray);
+      ASSERT_TRUE(hit);
+      const double cos = std::abs(hit->normal.dot(ray.direction.normalized()));
+      const bool own = std::abs(view.depth_m[i] - hit->t) < 1e-12;
+      ASSERT_TRUE(own || view.depth_m[i] == behind.depth_m[i]) << u << "," << v;
+      if (own) {
+        ASSERT_LT(cos, cos_max + 1e-9) << "a rim return at a pixel that is not grazing: " << u << "," << v;
+        ++returns;
+      }
+      grazing += cos < cos_max;
+    }
+  }
+  ASSERT_GT(grazing, 1000);
+  const double rate = static_cast<double>(returns) / static_cast<double>(grazing);
+  EXPECT_NEAR(rate, probability, 4 * std::sqrt(probability * (1 - probability) / static_cast<double>(grazing)))
+      << returns << " of " << grazing;
+  // probability 1: every grazing pixel returns
+  const CleanView all = renderClean(parse(materialSpec("{type: transparent, rim: {probability: 1}}", "opaque")), 0);
+  long long all_returns = 0;
+  for (std::size_t i = 0; i < all.ids.size(); ++i) all_returns += all.ids[i] == 1 && all.depth_m[i] != behind.depth_m[i];
+  EXPECT_NEAR(static_cast<double>(all_returns), static_cast<double>(grazing), 0.002 * static_cast<double>(grazing));
+}
+
+TEST(RenderMaterial, DarkHasNoDepthInItsMask) {
+  const RenderSpec spec = parse(materialSpec("opaque", "dark"));
+  ASSERT_EQ(spec.objects[2].material.type, Material::kDark);
+  EXPECT_EQ(spec.objects[2].material.dark_returns, 0.0);  // the default: no returns at all
+  const CleanView view = renderClean(spec, 0);
+  const CleanView opaque = renderClean(allOpaque(spec), 0);
+  EXPECT_EQ(view.ids, opaque.ids);
+  EXPECT_EQ(view.visible_pixels, opaque.visible_pixels);
+  ASSERT_GT(view.visible_pixels.at(3), 3000);
+  for (std::size_t i = 0; i < view.ids.size(); ++i) ASSERT_EQ(view.depth_m[i], view.ids[i] == 3 ? 0.0 : opaque.depth_m[i]);
+  // the written depth (noise, flying pixels and all) has no measurement on the box
+  TempDir tmp;
+  ASSERT_TRUE(renderScene(spec, tmp / "dark", MaskLayout::kPalette, false));
+  auto depth = readPng(tmp / "dark/cam/depth/000000.png");
+  ASSERT_TRUE(depth);
+  for (std::size_t i = 0; i < view.ids.size(); ++i)
+    if (view.ids[i] == 3) {
+      ASSERT_EQ(depth->samples[i], 0) << "pixel " << i;
+    }
+  // an optional share of random returns, at the true depth
+  const CleanView some = renderClean(parse(materialSpec("opaque", "{type: dark, returns: 0.1}")), 0);
+  long long returned = 0;
+  for (std::size_t i = 0; i < some.ids.size(); ++i) {
+    if (some.ids[i] != 3 || some.depth_m[i] == 0) continue;
+    ASSERT_EQ(some.depth_m[i], opaque.depth_m[i]);
+    ++returned;
+  }
+  const double n = static_cast<double>(view.visible_pixels.at(3));
+  EXPECT_NEAR(static_cast<double>(returned) / n, 0.1, 4 * std::sqrt(0.1 * 0.9 / n));
+}
+
+TEST(RenderMaterial, SpecularPixelsReadFarBehindTheSurface) {
+  const RenderSpec spec = parse(materialSpec("opaque", "{type: specular, share: 0.3, behind: [0.1, 1.0]}"));
+  const CleanView view = renderClean(spec, 0);
+  const CleanView opaque = renderClean(allOpaque(spec), 0);
+  EXPECT_EQ(view.ids, opaque.ids);
+  long long far = 0, offsets_low = 0;
+  double sum = 0;
+  std::vector<std::size_t> far_pixels;
+  for (std::size_t i = 0; i < view.ids.size(); ++i) {
+    if (view.ids[i] != 3) {
+      ASSERT_EQ(view.depth_m[i], opaque.depth_m[i]);
+      continue;
+    }
+    if (view.depth_m[i] == opaque.depth_m[i]) continue;  // at the true depth
+    const double behind = view.depth_m[i] - opaque.depth_m[i];
+    ASSERT_GE(behind, 0.1 - 1e-12) << "pixel " << i;
+    ASSERT_LE(behind, 1.0 + 1e-12) << "pixel " << i;
+    sum += behind;
+    offsets_low += behind < 0.55;
+    far_pixels.push_back(i);
+    ++far;
+  }
+  const double n = static_cast<double>(view.visible_pixels.at(3));
+  ASSERT_GT(n, 3000);
+  EXPECT_NEAR(static_cast<double>(far) / n, 0.3, 4 * std::sqrt(0.3 * 0.7 / n));
+  // uniform in [0.1, 1.0]: mean 0.55 (sd 0.26), half below it
+  EXPECT_NEAR(sum / static_cast<double>(far), 0.55, 4 * 0.26 / std::sqrt(static_cast<double>(far)));
+  EXPECT_NEAR(static_cast<double>(offsets_low) / static_cast<double>(far), 0.5, 4 * 0.5 / std::sqrt(static_cast<double>(far)));
+  // seeded from the spec seed: the same seed gives the same pixels, another seed other pixels
+  EXPECT_EQ(renderClean(spec, 0).depth_m, view.depth_m);
+  const CleanView reseeded = renderClean(parse(materialSpec("opaque", "{type: specular}", 6)), 0);
+  EXPECT_EQ(spec.objects[2].material.specular_share, 0.3);
+  long long same = 0;
+  for (std::size_t i : far_pixels) same += reseeded.depth_m[i] != opaque.depth_m[i];
+  EXPECT_LT(same, far / 2);  // about 30 % of them by chance
+}
+
+TEST(RenderMaterial, ExplicitOpaqueRendersByteIdentically) {
+  // `material: opaque` on every object is the default: the same files, ground truth included
+  const std::string text = readBytes(kSmallSpec);
+  std::string edited;
+  std::size_t pos = 0, count = 0;
+  for (std::size_t next; (next = text.find("shape: ", pos)) != std::string::npos; pos = next + 7, ++count)
+    edited += text.substr(pos, next - pos) + "material: opaque, shape: ";
+  edited += text.substr(pos);
+  ASSERT_EQ(count, 4u);
+  TempDir tmp;
+  const std::string spec_dir = std::string(TANGENT_SOURCE_DIR) + "/data/scenes/";
+  auto explicit_spec = parseRenderSpec(edited, spec_dir + "tabletop_small.render.yaml");
+  ASSERT_TRUE(explicit_spec) << explicit_spec.message();
+  for (const auto& o : explicit_spec->objects) EXPECT_EQ(o.material.type, Material::kOpaque);
+  ASSERT_TRUE(renderScene(*explicit_spec, tmp / "explicit", MaskLayout::kPalette, false));
+  ASSERT_TRUE(renderScene(smallSpec(), tmp / "default", MaskLayout::kPalette, false));
+  expectSameFolders(tmp.path() / "explicit", tmp.path() / "default");
+  EXPECT_EQ(readBytes(tmp.path() / "default/ground_truth.yaml").find("material"), std::string::npos);
+}
+
+TEST(RenderTruth, RoundTripsMaterials) {
+  RenderSpec spec = parse(materialSpec("{type: transparent, rim: {cos_max: 0.25, probability: 0.4}, tint: 0.2}",
+                                       "{type: specular, share: 0.15, behind: [0.2, 0.6]}"));
+  TempDir tmp;
+  ASSERT_TRUE(renderScene(spec, tmp / "a", MaskLayout::kPalette, false));
+  auto truth = readGroundTruth(tmp / "a");
+  ASSERT_TRUE(truth) << truth.message();
+  for (const auto& o : spec.objects) EXPECT_TRUE(truth->findObject(o.id)->material == o.material) << o.name;
+  EXPECT_EQ(truth->findObject(1)->material.rim_cos_max, 0.25);
+  EXPECT_EQ(truth->findObject(1)->material.rim_probability, 0.4);
+  EXPECT_EQ(truth->findObject(1)->material.tint, 0.2);
+  EXPECT_EQ(truth->findObject(3)->material.specular_behind_min_m, 0.2);
+  EXPECT_EQ(truth->findObject(3)->material.specular_behind_max_m, 0.6);
+  EXPECT_EQ(truth->findObject(2)->material.type, Material::kOpaque);
+  spec = parse(materialSpec("opaque", "{type: dark, returns: 0.05}"));
+  ASSERT_TRUE(renderScene(spec, tmp / "b", MaskLayout::kPalette, false));
+  truth = readGroundTruth(tmp / "b");
+  ASSERT_TRUE(truth) << truth.message();
+  EXPECT_EQ(truth->findObject(3)->material.type, Material::kDark);
+  EXPECT_EQ(truth->findObject(3)->material.dark_returns, 0.05);
+  // a ground truth written before materials existed reads every object as opaque
+  auto old = readGroundTruth(std::string(TANGENT_SOURCE_DIR) + "/data/scenes/tabletop_3cam");
+  ASSERT_TRUE(old) << old.message();
+  for (const auto& o : old->objects) EXPECT_EQ(o.material.type, Material::kOpaque) << o.name;
+}
+
+TEST(RenderTruth, BundledGlassSceneHasItsMaterials) {
+  const std::string dir = std::string(TANGENT_SOURCE_DIR) + "/data/scenes/tabletop_glass_4cam";
+  auto truth = readGroundTruth(dir);
+  ASSERT_TRUE(truth) << truth.message();
+  ASSERT_EQ(truth->cameras.size(), 4u);
+  int transparent = 0, dark = 0, opaque = 0;
+  for (const auto& o : truth->objects) {
+    transparent += o.material.type == Material::kTransparent;
+    dark += o.material.type == Material::kDark;
+    opaque += o.material.type == Material::kOpaque;
+    int cameras = 0;
+    for (const auto& c : truth->cameras) cameras += c.visible_pixels.at(o.id) > 1000;
+    EXPECT_GE(cameras, 3) << o.name;
+  }
+  EXPECT_EQ(transparent, 2);
+  EXPECT_EQ(dark, 1);
+  EXPECT_GE(opaque, 3);
+  // the written depth: nothing on the dark object, mostly the background through the glass
+  const RenderObject* black = &*std::find_if(truth->objects.begin(), truth->objects.end(),
+                                             [](const RenderObject& o) { return o.material.type == Material::kDark; });
+  for (const auto& c : truth->cameras) {
+    auto mask = readPng(dir + "/" + c.name + "/masks/000000.png");
+    auto depth = readPng(dir + "/" + c.name + "/depth/000000.png");
+    ASSERT_TRUE(mask && depth);
+    long long in_mask = 0;
+    for (std::size_t i = 0; i < mask->samples.size(); ++i) {
+      if (mask->samples[i] != black->id) continue;
+      ++in_mask;
+      ASSERT_EQ(depth->samples[i], 0) << c.name;
+    }
+    EXPECT_EQ(in_mask, c.visible_pixels.at(black->id));
+  }
+}
+
 // spec errors: file:line:column: key: message, one pinned case per kind of mistake
 struct BadSpec {
   const char* name;
@@ -527,6 +784,24 @@ INSTANTIATE_TEST_SUITE_P(
                 "objects[0].role: unknown role 'enemy'"},
         BadSpec{"missing_mesh", "objects:\n  - {id: 1, shape: mesh, mesh: nowhere.obj, pose: {x: 0.5, y: 0}}\n",
                 "dir/bad.yaml:8:32: objects[0].mesh: cannot load mesh: dir/nowhere.obj"},
+        BadSpec{"unknown_material",
+                "objects:\n  - {id: 1, shape: sphere, radius: 0.05, material: glass, pose: {x: 0.5, y: 0}}\n",
+                "dir/bad.yaml:8:52: objects[0].material: unknown material 'glass' (expected opaque, transparent, dark "
+                "or specular)"},
+        BadSpec{"material_key_of_another",
+                "objects:\n  - {id: 1, shape: sphere, radius: 0.05, material: {type: dark, share: 0.3}, pose: {x: 0.5, y: 0}}\n",
+                "dir/bad.yaml:8:65: objects[0].material.share: unknown key (expected one of: type, returns)"},
+        BadSpec{"material_without_type",
+                "objects:\n  - {id: 1, shape: sphere, radius: 0.05, material: {share: 0.3}, pose: {x: 0.5, y: 0}}\n",
+                "dir/bad.yaml:8:52: objects[0].material.type: missing required key"},
+        BadSpec{"rim_probability",
+                "objects:\n  - {id: 1, shape: sphere, radius: 0.05, material: {type: transparent, rim: {probability: 1.5}}, "
+                "pose: {x: 0.5, y: 0}}\n",
+                "dir/bad.yaml:8:91: objects[0].material.rim.probability: must be in [0, 1]"},
+        BadSpec{"specular_behind",
+                "objects:\n  - {id: 1, shape: sphere, radius: 0.05, material: {type: specular, behind: [1.0, 0.5]}, "
+                "pose: {x: 0.5, y: 0}}\n",
+                "dir/bad.yaml:8:77: objects[0].material.behind: must be [min, max] with 0 < min <= max"},
         BadSpec{"probability",
                 "objects: []\nnoise: {dropout: 1.5}\n", "dir/bad.yaml:8:18: noise.dropout: is a probability"},
         BadSpec{"noise_nan", "objects: []\nnoise: {depth_sigma: {a: .nan, b: 0}}\n",

@@ -269,6 +269,15 @@ const char* toString(Shape shape) {
   }
 }
 
+const char* toString(Material material) {
+  switch (material) {
+    case Material::kTransparent: return "transparent";
+    case Material::kDark: return "dark";
+    case Material::kSpecular: return "specular";
+    default: return "opaque";
+  }
+}
+
 std::optional<Hit> RenderObject::intersect(const Ray& ray_base, double t_min) const {
   // the affine map keeps t: a base-frame depth is an object-frame parameter
   const Eigen::Matrix3d R_object_base = T_base_object.linear().transpose();

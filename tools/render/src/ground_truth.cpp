@@ -15,6 +15,24 @@ std::string colourText(const std::array<std::uint8_t, 3>& c) {
   return "[" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + "]";
 }
 
+// the flow map the spec reader reads back (every key of the material, defaults included)
+std::string materialText(const MaterialModel& m) {
+  std::string out = std::string("{type: ") + toString(m.type);
+  switch (m.type) {
+    case Material::kTransparent:
+      out += ", rim: {cos_max: " + yamlNumber(m.rim_cos_max) + ", probability: " + yamlNumber(m.rim_probability) +
+             "}, tint: " + yamlNumber(m.tint);
+      break;
+    case Material::kDark: out += ", returns: " + yamlNumber(m.dark_returns); break;
+    case Material::kSpecular:
+      out += ", share: " + yamlNumber(m.specular_share) + ", behind: " +
+             yamlList({m.specular_behind_min_m, m.specular_behind_max_m});
+      break;
+    default: break;
+  }
+  return out + "}";
+}
+
 }  // namespace
 
 const RenderObject* GroundTruth::findObject(long long id) const {
@@ -72,6 +90,8 @@ std::string writeGroundTruth(const RenderSpec& spec, const std::vector<CleanView
       }
     }
     out.field("colour", colourText(o.colour_rgb));
+    // opaque (the default) is left out, so renders made before materials existed stay byte-identical
+    if (o.material.type != Material::kOpaque) out.field("material", materialText(o.material));
     out.field("T_base_object", yamlMatrix(o.T_base_object.matrix()));
     const TrueBox box = o.trueBox();
     out.open("box");

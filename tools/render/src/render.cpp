@@ -36,6 +36,14 @@ std::uint8_t shade(std::uint8_t c, double f) {
   return static_cast<std::uint8_t>(std::clamp(std::lround(c * f), 0l, 255l));
 }
 
+// One uniform draw in [0, 1) per (pixel, object, purpose): a hash, not a stream, so a pixel's
+// draw does not depend on which other pixels or objects drew before it.
+double pixelUniform(std::uint64_t seed, std::size_t pixel, long long object_id, unsigned purpose) {
+  const std::uint64_t key = detail::mixSeed(seed ^ detail::mixSeed((static_cast<std::uint64_t>(pixel) << 2) | purpose)) +
+                            static_cast<std::uint64_t>(object_id);
+  return static_cast<double>(detail::mixSeed(key) >> 11) * 0x1.0p-53;
+}
+
 }  // namespace
 
 TrueBox Table::box() const {
@@ -75,20 +83,32 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
   const Eigen::Vector3d light = spec.light_direction_base.normalized();
   const std::array<std::uint8_t, 3> background{25, 25, 30};
 
+  const std::uint64_t material_seed = materialSeed(spec.seed, camera_index);
+  struct Glass {
+    Hit hit;
+    const RenderObject* object;
+  };
+  std::vector<Glass> glass;  // the transparent objects a ray meets in front of the first other surface
+
   for (int v = 0; v < view.height; ++v) {
     for (int u = 0; u < view.width; ++u) {
       const Eigen::Vector2d xy = model.undistortNormalized(Eigen::Vector2d(u, v));
       // direction with camera z = 1: the hit parameter t is the depth along the optical axis
       const Ray ray{origin, R_base_camera * Eigen::Vector3d(xy.x(), xy.y(), 1.0)};
+      // the nearest surface that is not glass: an object, the table or the floor
       std::optional<Hit> best;
       const RenderObject* hit_object = nullptr;
       int surface = 0;  // 0 nothing, 1 object, 2 table, 3 floor
+      glass.clear();
       for (const auto& c : culled) {
         double t_in, t_out;
         if (!sphereSpan(c.center_base, c.radius_m, ray, &t_in, &t_out) || !(t_out > 0) || (best && t_in > best->t))
           continue;
         auto hit = c.object->intersect(ray);
-        if (hit && (!best || hit->t < best->t)) {
+        if (!hit) continue;
+        if (c.object->material.type == Material::kTransparent) {
+          glass.push_back({*hit, c.object});
+        } else if (!best || hit->t < best->t) {
           best = hit;
           hit_object = c.object;
           surface = 1;
@@ -107,6 +127,14 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
           surface = 3;
         }
       }
+      if (!glass.empty()) {
+        glass.erase(std::remove_if(glass.begin(), glass.end(),
+                                   [&](const Glass& g) { return best && !(g.hit.t < best->t); }),
+                    glass.end());
+        std::sort(glass.begin(), glass.end(), [](const Glass& a, const Glass& b) {
+          return a.hit.t < b.hit.t || (a.hit.t == b.hit.t && a.object->id < b.object->id);
+        });
+      }
       const std::size_t i = static_cast<std::size_t>(v) * view.width + u;
       std::array<std::uint8_t, 3> colour = background;
       double brightness = 1.0;
@@ -115,9 +143,16 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
         // Lambert with an ambient floor, so faces turned away from the light stay readable
         brightness = 0.3 + 0.7 * std::max(0.0, best->normal.dot(light));
         if (surface == 1) {
-          view.ids[i] = static_cast<std::uint16_t>(hit_object->id);
-          ++view.visible_pixels[hit_object->id];
           colour = hit_object->colour_rgb;
+          const MaterialModel& m = hit_object->material;
+          if (m.type == Material::kDark) {
+            if (!(pixelUniform(material_seed, i, hit_object->id, 0) < m.dark_returns)) view.depth_m[i] = 0;
+          } else if (m.type == Material::kSpecular) {
+            if (pixelUniform(material_seed, i, hit_object->id, 0) < m.specular_share)
+              view.depth_m[i] = best->t + m.specular_behind_min_m +
+                                pixelUniform(material_seed, i, hit_object->id, 1) *
+                                    (m.specular_behind_max_m - m.specular_behind_min_m);
+          }
         } else if (surface == 2) {
           colour = spec.table.colour_rgb;
           if (spec.table.checker_m > 0) {
@@ -130,7 +165,34 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
           colour = spec.floor.colour_rgb;
         }
       }
-      for (int k = 0; k < 3; ++k) view.rgb[3 * i + static_cast<std::size_t>(k)] = shade(colour[static_cast<std::size_t>(k)], brightness);
+      // the mask holds the nearest object, glass or not
+      const RenderObject* front = !glass.empty() ? glass.front().object : surface == 1 ? hit_object : nullptr;
+      if (front) {
+        view.ids[i] = static_cast<std::uint16_t>(front->id);
+        ++view.visible_pixels[front->id];
+      }
+      std::array<double, 3> rgb;
+      for (std::size_t k = 0; k < 3; ++k) rgb[k] = shade(colour[k], brightness);
+      if (!glass.empty()) {
+        const double ray_norm = ray.direction.norm();
+        // a grazing ray returns from the rim of the nearest glass that reflects it
+        for (const Glass& g : glass) {
+          const MaterialModel& m = g.object->material;
+          if (std::abs(g.hit.normal.dot(ray.direction)) < m.rim_cos_max * ray_norm &&
+              pixelUniform(material_seed, i, g.object->id, 2) < m.rim_probability) {
+            view.depth_m[i] = g.hit.t;
+            break;
+          }
+        }
+        // the colour behind, tinted by each glass from the back to the front
+        for (auto g = glass.rbegin(); g != glass.rend(); ++g) {
+          const double lit = 0.3 + 0.7 * std::max(0.0, g->hit.normal.dot(light));
+          const double tint = g->object->material.tint;
+          for (std::size_t k = 0; k < 3; ++k) rgb[k] = (1 - tint) * rgb[k] + tint * shade(g->object->colour_rgb[k], lit);
+        }
+        for (std::size_t k = 0; k < 3; ++k) rgb[k] = std::clamp(std::round(rgb[k]), 0.0, 255.0);
+      }
+      for (std::size_t k = 0; k < 3; ++k) view.rgb[3 * i + k] = static_cast<std::uint8_t>(rgb[k]);
     }
   }
   return view;
@@ -138,6 +200,11 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
 
 std::uint64_t noiseSeed(std::uint64_t spec_seed, std::size_t camera_index, std::size_t frame_index) {
   return detail::mixSeed(detail::mixSeed(spec_seed * 0x100000001b3ull + camera_index) + frame_index);
+}
+
+std::uint64_t materialSeed(std::uint64_t spec_seed, std::size_t camera_index) {
+  // "material" in ASCII, so the stream differs from every frame's noise stream of the camera
+  return detail::mixSeed(detail::mixSeed(spec_seed * 0x100000001b3ull + camera_index) ^ 0x6d6174657269616cull);
 }
 
 std::vector<double> applyNoise(const CleanView& clean, const NoiseModel& noise, std::uint64_t seed) {

@@ -83,13 +83,80 @@ bool readTable(YamlReader& r, const YamlNode& n, Table* table) {
   return r.errorCount() == before;
 }
 
+bool readMaterial(YamlReader& r, const YamlNode& n, MaterialModel* material) {
+  const std::size_t before = r.errorCount();
+  // a name, or a map {type: NAME, ...the material's own keys}
+  const bool is_map = n.node.IsMap();
+  if (is_map && !r.expectMap(n)) return false;
+  const YamlNode type = is_map ? r.required(n, "type") : n;
+  MaterialModel m;
+  auto s = r.string(type);
+  if (!s) return false;
+  std::vector<const char*> keys{"type"};
+  if (*s == "opaque") {
+    m.type = Material::kOpaque;
+  } else if (*s == "transparent") {
+    m.type = Material::kTransparent;
+    keys.insert(keys.end(), {"rim", "tint"});
+  } else if (*s == "dark") {
+    m.type = Material::kDark;
+    keys.push_back("returns");
+  } else if (*s == "specular") {
+    m.type = Material::kSpecular;
+    keys.insert(keys.end(), {"share", "behind"});
+  } else {
+    r.error(type, "unknown material '" + *s + "' (expected opaque, transparent, dark or specular)");
+    return false;
+  }
+  if (!is_map) {
+    *material = m;
+    return true;
+  }
+  checkKeys(r, n, keys);
+  auto fraction = [&](const YamlNode& p, double* out) {
+    if (!p.node.IsDefined()) return;
+    if (auto v = r.nonNegative(p)) {
+      if (*v > 1) {
+        r.error(p, "must be in [0, 1]");
+      } else {
+        *out = *v;
+      }
+    }
+  };
+  if (m.type == Material::kTransparent) {
+    if (auto rim = r.optional(n, "rim"); rim.node.IsDefined() && r.expectMap(rim)) {
+      checkKeys(r, rim, {"cos_max", "probability"});
+      fraction(r.optional(rim, "cos_max"), &m.rim_cos_max);
+      fraction(r.optional(rim, "probability"), &m.rim_probability);
+    }
+    fraction(r.optional(n, "tint"), &m.tint);
+  } else if (m.type == Material::kDark) {
+    fraction(r.optional(n, "returns"), &m.dark_returns);
+  } else if (m.type == Material::kSpecular) {
+    fraction(r.optional(n, "share"), &m.specular_share);
+    if (auto b = r.optional(n, "behind"); b.node.IsDefined()) {
+      if (auto v = r.numbers(b, 2)) {
+        if (!((*v)[0] > 0) || !((*v)[1] >= (*v)[0])) {
+          r.error(b, "must be [min, max] with 0 < min <= max (metres behind the surface)");
+        } else {
+          m.specular_behind_min_m = (*v)[0];
+          m.specular_behind_max_m = (*v)[1];
+        }
+      }
+    }
+  }
+  if (r.errorCount() != before) return false;
+  *material = m;
+  return true;
+}
+
 std::optional<RenderObject> readObject(YamlReader& r, const YamlNode& n, const Table* table,
                                        const std::string& base_dir, std::size_t index,
                                        const std::vector<const char*>& extra_keys) {
   if (!r.expectMap(n)) return std::nullopt;
   const std::size_t before = r.errorCount();
   std::vector<const char*> keys{"id",   "name",  "role", "margin",        "shape", "size", "radius",
-                                "height", "mesh", "scale", "T_base_object", "colour"};
+                                "height", "mesh", "scale", "T_base_object", "colour", "material"};
   if (table) keys.push_back("pose");
   keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
   checkKeys(r, n, keys);
@@ -103,6 +170,7 @@ std::optional<RenderObject> readObject(YamlReader& r, const YamlNode& n, const T
   o.margin_m = keys_of_scene.margin_m;
   if (auto c = r.optional(n, "colour"); c.present())
     if (auto v = readColour(r, c)) o.colour_rgb = *v;
+  if (auto m = r.optional(n, "material"); m.present()) readMaterial(r, m, &o.material);
 
   // the shape and the keys it needs; keys of other shapes are mistakes
   const YamlNode shape = r.required(n, "shape");

@@ -18,6 +18,8 @@ using tangent::detail::YamlReader;
 void checkKeys(YamlReader& r, const YamlNode& n, const std::vector<const char*>& allowed);
 std::optional<std::array<std::uint8_t, 3>> readColour(YamlReader& r, const YamlNode& n);
 bool readTable(YamlReader& r, const YamlNode& n, Table* table);
+// `material: NAME` or `material: {type: NAME, ...}` (geometry.hpp: MaterialModel)
+bool readMaterial(YamlReader& r, const YamlNode& n, MaterialModel* material);
 // An object: shape and dimensions, and either T_base_object (4x4) or, with `table` given, a pose
 // on the table {x, y, yaw | yaw_deg} that stands it on the table's top face. Mesh paths are
 // relative to `base_dir`. `extra_keys` are allowed beside (the ground truth's box, pixel counts).

@@ -25,6 +25,22 @@ struct Plane {
   double offset_m = 0.0;
 };
 
+// How perception made a box (constraints/README.md#constraint-set, `source`): from the object's
+// depth points, from its points grown to cover its masks, or from the visual hull of its masks
+// when its depth was missing or wrong (transparent, dark, specular).
+enum class BoxSourceMethod { kPoints, kPointsAndSilhouette, kHull };
+const char* toString(BoxSourceMethod method);  // "points", "points+silhouette", "hull"
+// The inverse of toString; nullopt for any other text.
+std::optional<BoxSourceMethod> parseBoxSourceMethod(const std::string& text);
+
+struct BoxSource {
+  BoxSourceMethod method = BoxSourceMethod::kPoints;
+  std::vector<std::string> views;      // names of the cameras whose masks hold the object
+  double valid_depth_share = 0.0;      // of the object's mask pixels: with a valid depth, in [0, 1]
+  double consistent_depth_share = 0.0; // of the mask pixels: valid and not contradicted by another view
+  bool conservative = false;           // a hull from one view only: the cone down to the table
+};
+
 // Every robot sphere stays outside this oriented box.
 struct Box {
   std::string name;
@@ -36,6 +52,7 @@ struct Box {
   Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();
   long long points = 0;  // fused points the box was fitted to
   long long views = 0;   // cameras that saw the object
+  std::optional<BoxSource> source;  // absent for boxes not made by perception
 };
 
 struct ConstraintSet {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -35,6 +36,34 @@ struct PipelineOptions {
   // (2r+1) x (2r+1) window: sensor noise (which grows with z^2) otherwise sets the box extents,
   // because a box must hold its most extreme inliers (0: off)
   int depth_median_px = 3;
+  // multi-view consistency: a point of object X lifted in one view is dropped when another
+  // camera's view contradicts it (perception/README.md#views-must-agree): its pixel there is not
+  // X's (within consistency_mask_px) and holds a surface at or beyond the point's depth, less
+  // consistency_depth_abs_m + consistency_depth_rel * z (nearer is an occluder: no evidence)
+  bool multiview_consistency = true;
+  int consistency_mask_px = 4;         // X's mask tolerance: calibration and depth noise move points
+  double consistency_depth_abs_m = 0.01;
+  double consistency_depth_rel = 0.01;
+  // object points below this height above the table plane are the table's: a mask's bleed onto
+  // it, or the table seen through a transparent object (nothing stands under it; an object
+  // standing on it is completed down to it anyway)
+  double table_band_m = 0.005;
+  // objects that only one camera sees: keep the nearest depth cluster (cells of this size,
+  // 26-connected; clusters of fewer than cluster_min_share of the points are not candidates)
+  double cluster_cell_m = 0.02;
+  double cluster_min_share = 0.1;
+  // an object whose share of mask pixels with a valid, consistent depth is below this is
+  // bounded by the visual hull of its masks instead of its points (transparent, dark, specular)
+  double min_depth_share = 0.3;
+  int hull_mask_px = 2;                // masks dilated by this for the viewing cones
+  double hull_step_m = 0.004;          // sample spacing along the rays
+  int hull_stride_px = 2;              // every n-th mask pixel (in u and v) casts a ray
+  // every box grows until its projection covers the object's uneroded mask in every view
+  bool silhouette_cover = true;
+  int silhouette_min_component_px = 20;  // mask specks smaller than this do not grow boxes
+  // the masks are covered grown by this (pixels): a mask edge is a pixel off (SAM2) and so is a
+  // camera's pose (calibration), and either moves a silhouette ray into the object
+  double silhouette_dilate_px = 1.0;
   // cloud cleaning
   double voxel_m = 0.004;              // voxel-grid size for each fused object (0: off)
   int outlier_neighbours = 16;         // statistical outlier removal: k neighbours (0: off)
@@ -54,6 +83,9 @@ struct PipelineOptions {
   bool support_completion = true;
   double support_gap_m = 0.03;
   double free_space_fraction = 0.5;    // share of the gap samples seen free that means "hovering"
+  // a completed box reaches this far into the table: the plane is fitted to noisy points and is
+  // good to about a millimetre, and a box that reaches into the table costs the robot nothing
+  double support_depth_m = 0.002;
   // constraint set
   double clearance_m = 0.02;           // the constraint set's top-level margin
   std::optional<constraints::Workspace> workspace;
@@ -73,6 +105,18 @@ struct LiftedView {
   std::size_t rejected_range = 0, rejected_edge = 0, rejected_flying = 0;
 };
 
+// Per object: its mask pixels over all views and the share of them with a valid depth, and with a
+// valid depth no other view contradicted (what decides points vs visual hull).
+struct DepthShares {
+  std::size_t mask_pixels = 0;
+  std::size_t valid_pixels = 0;       // depth in range
+  std::size_t consistent_points = 0;  // lifted and kept by the consistency test, the table and clustering
+  double valid() const { return mask_pixels ? static_cast<double>(valid_pixels) / static_cast<double>(mask_pixels) : 0.0; }
+  double consistent() const {
+    return mask_pixels ? std::min(1.0, static_cast<double>(consistent_points) / static_cast<double>(mask_pixels)) : 0.0;
+  }
+};
+
 struct ObjectCloud {
   std::uint32_t id = 0;
   std::string name;
@@ -83,6 +127,15 @@ struct ObjectCloud {
   std::vector<std::size_t> views;          // camera indices that contributed points
   std::size_t raw_points = 0;              // before cleaning
   std::size_t mask_pixels = 0;             // over all views
+  DepthShares shares;                      // mask pixels, valid and consistent depths
+  std::size_t cameras_seeing = 0;          // cameras whose masks hold the object
+};
+
+// Points of one object lifted in view `from` that view `by` contradicted.
+struct ConsistencyRejections {
+  std::uint32_t id = 0;
+  std::size_t from_camera = 0, by_camera = 0;  // camera indices
+  std::size_t points = 0;
 };
 
 struct BoxFit {
@@ -95,10 +148,13 @@ struct BoxFit {
   bool support_occluded = false;           // completed because no view saw free space below it
   std::size_t points = 0;
   std::size_t views = 0;
+  constraints::BoxSource source;           // how it was made (written under the box's `source`)
+  double silhouette_growth_m = 0.0;        // the most any side moved to cover the masks
 };
 
 struct StageTimes {
-  double lift_ms = 0, fuse_ms = 0, clean_ms = 0, plane_ms = 0, boxes_ms = 0;
+  double lift_ms = 0, consistency_ms = 0, fuse_ms = 0, clean_ms = 0, plane_ms = 0, boxes_ms = 0;
+  double hull_ms = 0, silhouette_ms = 0;
 };
 
 struct SceneResult {
@@ -108,6 +164,8 @@ struct SceneResult {
   std::optional<constraints::Plane> table;
   std::size_t table_inliers = 0;
   std::vector<std::string> warnings;
+  std::vector<ConsistencyRejections> rejections;  // non-zero pairs, by id, from, by
+  std::vector<std::string> camera_names;           // scene.cameras' names, by camera index
   StageTimes times;
 };
 

@@ -87,6 +87,41 @@ bool boxesOverlap(const TrueBox& a, const TrueBox& b);
 enum class Shape { kBox, kCylinder, kSphere, kMesh };
 const char* toString(Shape shape);
 
+// How an object answers a depth camera (the mask always holds the nearest object, whatever it is
+// made of; RGB and depth follow the material). Every random choice is a hash of the spec seed, the
+// camera, the pixel and the object (tools/render/src/render.cpp), so renders stay reproducible.
+//   opaque:      the surface's own depth (what every shape did before materials existed)
+//   transparent: glass: depth passes through to the next surface behind it (another object, the
+//                table, the floor); where the ray meets the object at a grazing angle
+//                (|normal . ray| < rim_cos_max) it returns the object's own depth with
+//                rim_probability (sparse returns on the rim); RGB: the background tinted by
+//                the object's colour with weight `tint`
+//   dark:        absorbs the projector's light: no depth (0) on its visible pixels, except a share
+//                dark_returns of them (random) that read the true depth
+//   specular:    a share specular_share of its visible pixels (random) reads a depth far behind
+//                the true surface, true + uniform [specular_behind_min_m, specular_behind_max_m],
+//                along the same ray; the rest read the true depth
+enum class Material { kOpaque, kTransparent, kDark, kSpecular };
+const char* toString(Material material);
+
+struct MaterialModel {
+  Material type = Material::kOpaque;
+  double rim_cos_max = 0.3;        // transparent
+  double rim_probability = 0.3;    // transparent
+  double tint = 0.3;               // transparent, RGB only
+  double dark_returns = 0.0;       // dark
+  double specular_share = 0.3;     // specular
+  double specular_behind_min_m = 0.1;
+  double specular_behind_max_m = 1.0;
+
+  bool operator==(const MaterialModel& o) const {
+    return type == o.type && rim_cos_max == o.rim_cos_max && rim_probability == o.rim_probability && tint == o.tint &&
+           dark_returns == o.dark_returns && specular_share == o.specular_share &&
+           specular_behind_min_m == o.specular_behind_min_m && specular_behind_max_m == o.specular_behind_max_m;
+  }
+  bool operator!=(const MaterialModel& o) const { return !(*this == o); }
+};
+
 struct RenderObject {
   long long id = 0;  // instance id in the masks (1..255 for palette masks)
   std::string name;
@@ -101,6 +136,7 @@ struct RenderObject {
   std::shared_ptr<const MeshBvh> mesh;                // mesh: object frame, scaled
   Eigen::Isometry3d T_base_object = Eigen::Isometry3d::Identity();
   std::array<std::uint8_t, 3> colour_rgb{200, 200, 200};
+  MaterialModel material;                             // opaque unless the spec says otherwise
 
   // the nearest hit of a base-frame ray; the normal is in the base frame
   std::optional<Hit> intersect(const Ray& ray_base, double t_min = 0.0) const;

@@ -99,8 +99,11 @@ Result<RenderSpec> readRenderSpec(const std::string& path);
 struct CleanView {
   int width = 0;
   int height = 0;
-  std::vector<double> depth_m;           // along the optical axis; 0 where the ray hits nothing
-  std::vector<std::uint16_t> ids;        // object id; 0 for table, floor and nothing
+  // along the optical axis, before the noise model: the surface the camera measures (through
+  // transparent objects, none on dark ones, far behind on specular pixels: MaterialModel);
+  // 0 where the ray hits nothing or nothing returns
+  std::vector<double> depth_m;
+  std::vector<std::uint16_t> ids;        // the nearest object's id (any material); 0 for table, floor and nothing
   std::vector<std::uint8_t> rgb;         // shaded colour, 3 bytes per pixel
   std::map<long long, long long> visible_pixels;  // per object id (every object has an entry)
 };
@@ -112,6 +115,9 @@ std::vector<double> applyNoise(const CleanView& clean, const NoiseModel& noise, 
 std::vector<std::uint16_t> quantizeDepth(const std::vector<double>& depth_m, double depth_scale_m);
 // the seed of camera `camera_index` at frame `frame_index` (distinct streams, stable)
 std::uint64_t noiseSeed(std::uint64_t spec_seed, std::size_t camera_index, std::size_t frame_index);
+// the seed of a camera's material effects (rim returns, dark returns, specular pixels): fixed per
+// camera, the same in every frame (the scene is static), distinct from every noise stream
+std::uint64_t materialSeed(std::uint64_t spec_seed, std::size_t camera_index);
 // the written (perturbed) extrinsic of a camera: true pose * error, drawn from the seed
 Eigen::Isometry3d perturbExtrinsic(const Eigen::Isometry3d& T_base_camera_true, const NoiseModel& noise,
                                    std::uint64_t seed);

@@ -1,0 +1,676 @@
+#include "tangent/perception/multiview.hpp"
+
+#include "tangent/core/parallel_for.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+
+namespace tangent::perception {
+namespace {
+
+// A view's camera as the per-point tests need it: base -> camera, the pinhole in closed form, and
+// for a distorted camera the model plus the undistorted extent of its image (a plumb-bob
+// polynomial folds back far off axis, so a point outside that extent is outside the image even
+// when its distorted pixel lands inside).
+struct Projector {
+  const calib::CameraModel* model = nullptr;
+  Eigen::Matrix3d R_camera_base;
+  Eigen::Vector3d t_camera_base;
+  double fx = 1, fy = 1, cx = 0, cy = 0, skew = 0;
+  bool distorted = false;
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;  // undistorted x/z, y/z of the image (distorted only)
+  int width = 0, height = 0;
+
+  explicit Projector(const calib::CameraModel& m) : model(&m) {
+    const Eigen::Isometry3d T_camera_base = m.T_base_camera.inverse();
+    R_camera_base = T_camera_base.linear();
+    t_camera_base = T_camera_base.translation();
+    fx = m.fx();
+    fy = m.fy();
+    cx = m.cx();
+    cy = m.cy();
+    skew = m.K(0, 1);
+    distorted = m.hasDistortion();
+    width = m.width;
+    height = m.height;
+    if (distorted) {
+      x_lo = y_lo = std::numeric_limits<double>::infinity();
+      x_hi = y_hi = -x_lo;
+      // the border of the image, every 16 pixels
+      const auto extend = [&](double u, double v) {
+        const Eigen::Vector2d n = m.undistortNormalized(Eigen::Vector2d(u, v));
+        if (!n.allFinite()) return;
+        x_lo = std::min(x_lo, n.x());
+        x_hi = std::max(x_hi, n.x());
+        y_lo = std::min(y_lo, n.y());
+        y_hi = std::max(y_hi, n.y());
+      };
+      for (int u = 0; u <= width; u += 16) {
+        extend(u, 0);
+        extend(u, height - 1);
+      }
+      for (int v = 0; v <= height; v += 16) {
+        extend(0, v);
+        extend(width - 1, v);
+      }
+      // a fisheye past 90 degrees has no finite extent: no bound then
+      if (!(x_lo < x_hi)) x_lo = y_lo = -1e9, x_hi = y_hi = 1e9;
+      const double pad_x = 0.05 * (x_hi - x_lo), pad_y = 0.05 * (y_hi - y_lo);
+      x_lo -= pad_x;
+      x_hi += pad_x;
+      y_lo -= pad_y;
+      y_hi += pad_y;
+    }
+  }
+
+  Eigen::Vector3d toCamera(const Eigen::Vector3d& p_base) const { return R_camera_base * p_base + t_camera_base; }
+
+  // the pixel (rounded) and depth of a base-frame point; false behind the camera or with no pixel
+  bool pixel(const Eigen::Vector3d& p_base, double* u, double* v, double* z) const {
+    const Eigen::Vector3d p = toCamera(p_base);
+    if (!(p.z() > 1e-6)) return false;
+    const double x = p.x() / p.z(), y = p.y() / p.z();
+    if (!distorted) {
+      *u = fx * x + skew * y + cx;
+      *v = fy * y + cy;
+    } else {
+      if (x < x_lo || x > x_hi || y < y_lo || y > y_hi) return false;
+      const auto px = model->project(p);
+      if (!px || !px->allFinite()) return false;
+      *u = px->x();
+      *v = px->y();
+    }
+    *z = p.z();
+    return std::isfinite(*u) && std::isfinite(*v);
+  }
+};
+
+struct ViewContext {
+  const View* view = nullptr;
+  Projector projector;
+  // per pixel, for the hull: the object is in front of this depth (a surface seen through it);
+  // empty when not computed
+  std::vector<float> far_limit;
+  bool mask_touches_border = false;
+  bool holds_object = false;
+  // the object's mask rectangle in undistorted coordinates (x/z, y/z), padded: the viewing cone
+  // lies inside the four planes through the camera centre and its sides (hull only; only where
+  // no other object beside the mask may hide part of it)
+  bool has_frustum = false;
+  double fx_lo = 0, fx_hi = 0, fy_lo = 0, fy_hi = 0;
+};
+
+bool maskHas(const InstanceMask& mask, int u, int v, int radius, std::uint32_t id) {
+  const int u0 = std::max(0, u - radius), u1 = std::min(mask.width - 1, u + radius);
+  const int v0 = std::max(0, v - radius), v1 = std::min(mask.height - 1, v + radius);
+  for (int y = v0; y <= v1; ++y) {
+    const std::uint32_t* row = mask.ids.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(mask.width);
+    for (int x = u0; x <= u1; ++x)
+      if (row[x] == id) return true;
+  }
+  return false;
+}
+
+// The verdict with an explicit mask tolerance. In hull mode (`cone`), a view whose mask holds the
+// object bounds it by its viewing cone: behind the camera or outside the image is outside the
+// cone (unless the mask touches the image border: the object may go on beyond it), and a point
+// behind a surface seen through the object (far_limit) is not the object's.
+ViewVerdict verdict(const ViewContext& c, std::uint32_t id, const Eigen::Vector3d& p_base, int mask_px,
+                    const PipelineOptions& o, bool cone) {
+  const bool bounds = cone && c.holds_object;
+  double uf = 0, vf = 0, z = 0;
+  if (!c.projector.pixel(p_base, &uf, &vf, &z))
+    return bounds && !c.mask_touches_border ? ViewVerdict::kContradicted : ViewVerdict::kNoInformation;
+  const int u = static_cast<int>(std::lround(uf)), v = static_cast<int>(std::lround(vf));
+  const View& view = *c.view;
+  if (u < 0 || v < 0 || u >= view.mask.width || v >= view.mask.height)
+    return bounds && !c.mask_touches_border ? ViewVerdict::kContradicted : ViewVerdict::kNoInformation;
+  const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(view.mask.width) + static_cast<std::size_t>(u);
+  if (view.mask.ids[i] == id) {
+    if (cone && !c.far_limit.empty() && z > c.far_limit[i]) return ViewVerdict::kContradicted;
+    return ViewVerdict::kInMask;
+  }
+  const float d = view.depth.depth_m[i];
+  const double band = o.consistency_depth_abs_m + o.consistency_depth_rel * z;
+  if (d > 0 && d < z - band) return ViewVerdict::kOccluded;
+  if (maskHas(view.mask, u, v, mask_px, id)) return ViewVerdict::kInMask;
+  if (!(d > 0)) return bounds ? ViewVerdict::kContradicted : ViewVerdict::kNoInformation;
+  return ViewVerdict::kContradicted;
+}
+
+std::vector<ViewContext> contexts(const SceneDescription& scene, const std::vector<View>& views) {
+  std::vector<ViewContext> out;
+  out.reserve(views.size());
+  for (const auto& view : views) out.push_back({&view, Projector(scene.cameras[view.camera_index].model), {}, false, false});
+  return out;
+}
+
+std::size_t compactColumns(Eigen::Matrix3Xd* m, const std::vector<char>& keep) {
+  Eigen::Index kept = 0;
+  for (Eigen::Index c = 0; c < m->cols(); ++c) {
+    if (!keep[static_cast<std::size_t>(c)]) continue;
+    if (kept != c) m->col(kept) = m->col(c);
+    ++kept;
+  }
+  const auto dropped = static_cast<std::size_t>(m->cols() - kept);
+  if (dropped) m->conservativeResize(3, kept);
+  return dropped;
+}
+
+// The ray of pixel (u, v) in the base frame: origin and a direction with unit depth (t = depth).
+bool pixelRay(const calib::CameraModel& camera, double u, double v, Eigen::Vector3d* origin, Eigen::Vector3d* dir) {
+  const Eigen::Vector2d n = camera.undistortNormalized(Eigen::Vector2d(u, v));
+  if (!n.allFinite()) return false;
+  *origin = camera.T_base_camera.translation();
+  *dir = camera.T_base_camera.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0);
+  return true;
+}
+
+// Clip t to where origin + t dir is inside the axis-aligned workspace.
+void clipToWorkspace(const constraints::Workspace& w, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double* t0,
+                     double* t1) {
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-12) {
+      if (o[a] < w.min_m[a] || o[a] > w.max_m[a]) *t1 = -1;
+      continue;
+    }
+    double ta = (w.min_m[a] - o[a]) / d[a], tb = (w.max_m[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    *t0 = std::max(*t0, ta);
+    *t1 = std::min(*t1, tb);
+  }
+}
+
+// Squared distance from p (box frame) to the box of half sizes h.
+double boxDistance2(const Eigen::Vector3d& local, const Eigen::Vector3d& h) {
+  return (local.cwiseAbs() - h).cwiseMax(0.0).squaredNorm();
+}
+
+
+// The bounding rectangle and pixel count of one id in a mask. Rows are skipped by a word-wise
+// search for the id (std::find), which is what dominates on a 1280x720 mask with a small object.
+struct MaskBounds {
+  int u0 = 0, v0 = 0, u1 = -1, v1 = -1;
+  std::size_t pixels = 0;
+  bool touches_border = false;
+};
+
+MaskBounds maskBounds(const InstanceMask& m, std::uint32_t id) {
+  MaskBounds b;
+  b.u0 = m.width;
+  b.v0 = m.height;
+  const std::size_t w = static_cast<std::size_t>(m.width);
+  for (int v = 0; v < m.height; ++v) {
+    const std::uint32_t* row = m.ids.data() + static_cast<std::size_t>(v) * w;
+    const std::uint32_t* first = std::find(row, row + w, id);
+    if (first == row + w) continue;
+    const std::uint32_t* last = row + w - 1;
+    while (*last != id) --last;
+    b.u0 = std::min(b.u0, static_cast<int>(first - row));
+    b.u1 = std::max(b.u1, static_cast<int>(last - row));
+    b.v0 = std::min(b.v0, v);
+    b.v1 = v;
+    b.pixels += static_cast<std::size_t>(std::count(first, last + 1, id));
+  }
+  if (b.pixels == 0) return b;
+  b.touches_border = b.u0 == 0 || b.v0 == 0 || b.u1 == m.width - 1 || b.v1 == m.height - 1;
+  return b;
+}
+
+// Whether a pixel of another object lies within `radius` of the object's mask: it may hide part of
+// the object, so the mask's rectangle does not bound the object there.
+bool besideOtherObject(const InstanceMask& m, std::uint32_t id, const MaskBounds& b, int radius) {
+  for (int v = std::max(0, b.v0 - radius); v <= std::min(m.height - 1, b.v1 + radius); ++v)
+    for (int u = std::max(0, b.u0 - radius); u <= std::min(m.width - 1, b.u1 + radius); ++u) {
+      const std::uint32_t other = m.at(u, v);
+      if (other == 0 || other == id) continue;
+      if (maskHas(m, u, v, radius, id)) return true;
+    }
+  return false;
+}
+// Connected components of points: cells of `cell_m`, 26-connected. Per point, a label (the
+// component's smallest cell index), linear in the points (a hash of occupied cells and union-find).
+std::vector<std::uint32_t> clusterLabels(const Eigen::Ref<const Eigen::Matrix3Xd>& pts, double cell_m) {
+  const Eigen::Index n = pts.cols();
+  if (n == 0) return {};
+  const double inv = 1.0 / cell_m;
+  // cells: 21 bits per axis around the cloud's minimum (2 cm cells span 40 km)
+  const Eigen::Vector3d lo = pts.rowwise().minCoeff();
+  const auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return static_cast<std::uint64_t>(x) | (static_cast<std::uint64_t>(y) << 21) | (static_cast<std::uint64_t>(z) << 42);
+  };
+  std::unordered_map<std::uint64_t, std::uint32_t> cell_of;
+  cell_of.reserve(static_cast<std::size_t>(n) / 4 + 16);
+  std::vector<std::uint32_t> point_cell(static_cast<std::size_t>(n));
+  std::vector<std::array<std::int64_t, 3>> cells;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d c = ((pts.col(i) - lo) * inv).array().floor();
+    const std::array<std::int64_t, 3> xyz{std::min<std::int64_t>(static_cast<std::int64_t>(c.x()), (1 << 21) - 2),
+                                          std::min<std::int64_t>(static_cast<std::int64_t>(c.y()), (1 << 21) - 2),
+                                          std::min<std::int64_t>(static_cast<std::int64_t>(c.z()), (1 << 21) - 2)};
+    auto [it, fresh] = cell_of.try_emplace(key(xyz[0], xyz[1], xyz[2]), static_cast<std::uint32_t>(cells.size()));
+    if (fresh) cells.push_back(xyz);
+    point_cell[static_cast<std::size_t>(i)] = it->second;
+  }
+  // union-find over 26-connected occupied cells
+  std::vector<std::uint32_t> parent(cells.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto find = [&](std::uint32_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (std::uint32_t c = 0; c < cells.size(); ++c) {
+    const auto& xyz = cells[c];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const std::int64_t x = xyz[0] + dx, y = xyz[1] + dy, z = xyz[2] + dz;
+          if (x < 0 || y < 0 || z < 0) continue;
+          const auto it = cell_of.find(key(x, y, z));
+          if (it == cell_of.end()) continue;
+          const std::uint32_t a = find(c), b = find(it->second);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+  }
+  std::vector<std::uint32_t> label(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) label[static_cast<std::size_t>(i)] = find(point_cell[static_cast<std::size_t>(i)]);
+  return label;
+}
+
+}  // namespace
+
+const char* toString(ViewVerdict verdict) {
+  switch (verdict) {
+    case ViewVerdict::kNoInformation: return "no_information";
+    case ViewVerdict::kInMask: return "in_mask";
+    case ViewVerdict::kOccluded: return "occluded";
+    case ViewVerdict::kContradicted: return "contradicted";
+  }
+  return "no_information";
+}
+
+ViewVerdict viewVerdict(const calib::CameraModel& camera, const View& view, std::uint32_t id,
+                        const Eigen::Vector3d& p_base, const PipelineOptions& options) {
+  const ViewContext c{&view, Projector(camera), {}, false, false};
+  return verdict(c, id, p_base, std::max(0, options.consistency_mask_px), options, false);
+}
+
+std::vector<ConsistencyRejections> enforceConsistency(const SceneDescription& scene, const std::vector<View>& views,
+                                                      std::vector<LiftedView>* lifted, const PipelineOptions& options) {
+  const std::vector<ViewContext> ctx = contexts(scene, views);
+  const std::size_t n_cameras = scene.cameras.size();
+  struct Task {
+    std::size_t view, slot;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t i = 0; i < lifted->size(); ++i)
+    for (std::size_t k = 0; k < (*lifted)[i].points.size(); ++k)
+      if ((*lifted)[i].points[k].cols() > 0) tasks.push_back({i, k});
+  // per task: rejections by camera
+  std::vector<std::vector<std::size_t>> by_camera(tasks.size(), std::vector<std::size_t>(n_cameras, 0));
+  const int mask_px = std::max(0, options.consistency_mask_px);
+  parallelFor(tasks.size(), options.threads, [&](std::size_t t) {
+    LiftedView& l = (*lifted)[tasks[t].view];
+    const std::size_t own_camera = views[tasks[t].view].camera_index;
+    const std::uint32_t id = l.ids[tasks[t].slot];
+    Eigen::Matrix3Xd& points = l.points[tasks[t].slot];
+    std::vector<char> keep(static_cast<std::size_t>(points.cols()), 1);
+    bool any = false;
+    for (Eigen::Index c = 0; c < points.cols(); ++c) {
+      const Eigen::Vector3d p = points.col(c);
+      for (std::size_t j = 0; j < ctx.size(); ++j) {
+        if (views[j].camera_index == own_camera) continue;  // the same viewpoint says nothing new
+        if (verdict(ctx[j], id, p, mask_px, options, false) != ViewVerdict::kContradicted) continue;
+        ++by_camera[t][views[j].camera_index];
+        keep[static_cast<std::size_t>(c)] = 0;
+        any = true;
+      }
+    }
+    if (any) compactColumns(&points, keep);
+  });
+  std::map<std::tuple<std::uint32_t, std::size_t, std::size_t>, std::size_t> totals;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const std::uint32_t id = (*lifted)[tasks[t].view].ids[tasks[t].slot];
+    for (std::size_t b = 0; b < n_cameras; ++b)
+      if (by_camera[t][b]) totals[{id, views[tasks[t].view].camera_index, b}] += by_camera[t][b];
+  }
+  std::vector<ConsistencyRejections> out;
+  for (const auto& [key, n] : totals) out.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), n});
+  return out;
+}
+
+std::vector<std::pair<std::uint32_t, DepthShares>> countMaskDepths(const std::vector<View>& views,
+                                                                   const PipelineOptions& options) {
+  std::map<std::uint32_t, DepthShares> shares;
+  for (const auto& view : views) {
+    std::uint32_t last = 0;
+    DepthShares* s = nullptr;
+    for (std::size_t i = 0; i < view.mask.ids.size(); ++i) {
+      const std::uint32_t id = view.mask.ids[i];
+      if (id == 0) continue;
+      if (id != last || !s) {
+        s = &shares[id];
+        last = id;
+      }
+      ++s->mask_pixels;
+      const float z = view.depth.depth_m[i];
+      if (z > 0 && z >= options.depth_min_m && z <= options.depth_max_m) ++s->valid_pixels;
+    }
+  }
+  return {shares.begin(), shares.end()};
+}
+
+std::size_t keepNearestCluster(ObjectCloud* cloud, const calib::CameraModel& camera, const PipelineOptions& options) {
+  Eigen::Matrix3Xd& pts = cloud->points_base;
+  const Eigen::Index n = pts.cols();
+  if (n == 0 || !(options.cluster_cell_m > 0)) return 0;
+  const std::vector<std::uint32_t> label = clusterLabels(pts, options.cluster_cell_m);
+  // per cluster: its points' depths in the camera
+  std::map<std::uint32_t, std::vector<double>> depths;
+  const Eigen::Isometry3d T_camera_base = camera.T_base_camera.inverse();
+  for (Eigen::Index i = 0; i < n; ++i)
+    depths[label[static_cast<std::size_t>(i)]].push_back((T_camera_base * Eigen::Vector3d(pts.col(i))).z());
+  if (depths.size() <= 1) return 0;
+  std::uint32_t best = 0, largest = 0;
+  double best_depth = std::numeric_limits<double>::infinity();
+  std::size_t largest_size = 0;
+  for (auto& [root, z] : depths) {
+    if (z.size() > largest_size) largest_size = z.size(), largest = root;
+    if (static_cast<double>(z.size()) < options.cluster_min_share * static_cast<double>(n)) continue;
+    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+    const double median = z[z.size() / 2];
+    if (median < best_depth) best_depth = median, best = root;
+  }
+  if (!std::isfinite(best_depth)) best = largest;
+  std::vector<char> keep(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) keep[static_cast<std::size_t>(i)] = label[static_cast<std::size_t>(i)] == best;
+  return compactColumns(&pts, keep);
+}
+
+Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<View>& views, std::uint32_t id,
+                              const std::optional<constraints::Plane>& table,
+                              const std::optional<constraints::Workspace>& workspace, const PipelineOptions& options) {
+  std::vector<ViewContext> ctx = contexts(scene, views);
+  const PipelineOptions& o = options;
+  // which views hold the object, how much of it, and whether its mask reaches the image border
+  std::size_t primary = views.size(), primary_pixels = 0;
+  std::vector<std::size_t> cameras;
+  for (std::size_t j = 0; j < views.size(); ++j) {
+    const MaskBounds bounds = maskBounds(views[j].mask, id);
+    const std::size_t count = bounds.pixels;
+    const bool border = bounds.touches_border;
+    ctx[j].holds_object = count > 0;
+    ctx[j].mask_touches_border = border;
+    if (count > 0 && !border && !besideOtherObject(views[j].mask, id, bounds, 3)) {
+      // the rectangle's border every few pixels, undistorted, padded by the cone tolerance
+      const calib::CameraModel& camera = scene.cameras[views[j].camera_index].model;
+      const double pad = o.hull_mask_px + 2.0;
+      const double u0 = bounds.u0 - pad, u1 = bounds.u1 + pad, v0 = bounds.v0 - pad, v1 = bounds.v1 + pad;
+      ViewContext& c = ctx[j];
+      c.fx_lo = c.fy_lo = std::numeric_limits<double>::infinity();
+      c.fx_hi = c.fy_hi = -c.fx_lo;
+      bool finite = true;
+      const auto extend = [&](double u, double v) {
+        const Eigen::Vector2d n = camera.undistortNormalized(Eigen::Vector2d(u, v));
+        if (!n.allFinite()) {
+          finite = false;
+          return;
+        }
+        c.fx_lo = std::min(c.fx_lo, n.x());
+        c.fx_hi = std::max(c.fx_hi, n.x());
+        c.fy_lo = std::min(c.fy_lo, n.y());
+        c.fy_hi = std::max(c.fy_hi, n.y());
+      };
+      const int n_u = std::max(2, static_cast<int>((u1 - u0) / 8)), n_v = std::max(2, static_cast<int>((v1 - v0) / 8));
+      for (int k = 0; k <= n_u; ++k) {
+        extend(u0 + (u1 - u0) * k / n_u, v0);
+        extend(u0 + (u1 - u0) * k / n_u, v1);
+      }
+      for (int k = 0; k <= n_v; ++k) {
+        extend(u0, v0 + (v1 - v0) * k / n_v);
+        extend(u1, v0 + (v1 - v0) * k / n_v);
+      }
+      // a distorted edge bows between the samples: pad by a further 2% of the extent
+      const double px = 0.02 * (c.fx_hi - c.fx_lo), py = 0.02 * (c.fy_hi - c.fy_lo);
+      c.fx_lo -= px, c.fx_hi += px, c.fy_lo -= py, c.fy_hi += py;
+      c.has_frustum = finite;
+    }
+    if (count > 0 && std::find(cameras.begin(), cameras.end(), views[j].camera_index) == cameras.end())
+      cameras.push_back(views[j].camera_index);
+    if (count > primary_pixels) primary = j, primary_pixels = count;
+  }
+  if (primary == views.size())
+    return Diagnostics{{scene.root_dir, 0, 0, "objects", "object " + std::to_string(id) + " is in no mask"}};
+
+  // far limits: a depth measured inside the object's mask that another camera contradicts is a
+  // surface seen through the object, so the object is in front of it
+  const int mask_px = std::max(0, o.consistency_mask_px);
+  parallelFor(views.size(), o.threads, [&](std::size_t j) {
+    if (!ctx[j].holds_object) return;
+    const View& view = views[j];
+    const calib::CameraModel& camera = scene.cameras[view.camera_index].model;
+    std::vector<float> far(view.mask.ids.size(), std::numeric_limits<float>::infinity());
+    for (int v = 0; v < view.mask.height; ++v)
+      for (int u = 0; u < view.mask.width; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(view.mask.width) + static_cast<std::size_t>(u);
+        const float d = view.depth.depth_m[i];
+        if (view.mask.ids[i] != id || !(d > 0)) continue;
+        const Eigen::Vector3d p = camera.T_base_camera * camera.unproject(Eigen::Vector2d(u, v), d);
+        if (!p.allFinite()) continue;
+        for (std::size_t k = 0; k < views.size(); ++k) {
+          if (views[k].camera_index == view.camera_index) continue;
+          if (verdict(ctx[k], id, p, mask_px, o, false) == ViewVerdict::kContradicted) {
+            far[i] = static_cast<float>(d + o.consistency_depth_abs_m + o.consistency_depth_rel * d);
+            break;
+          }
+        }
+      }
+    ctx[j].far_limit = std::move(far);
+  });
+
+  // rays of the primary view's dilated mask
+  const View& pv = views[primary];
+  const calib::CameraModel& pcam = scene.cameras[pv.camera_index].model;
+  cv::Mat in(pv.mask.height, pv.mask.width, CV_8U, cv::Scalar(0));
+  for (int v = 0; v < pv.mask.height; ++v)
+    for (int u = 0; u < pv.mask.width; ++u)
+      if (pv.mask.at(u, v) == id) in.at<std::uint8_t>(v, u) = 1;
+  cv::Mat dilated = in;
+  if (o.hull_mask_px > 0)
+    cv::dilate(in, dilated,
+               cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * o.hull_mask_px + 1, 2 * o.hull_mask_px + 1)));
+  struct Pixel {
+    int u, v;
+  };
+  std::vector<Pixel> rays;
+  const int stride = std::max(1, o.hull_stride_px);
+  for (int v = 0; v < dilated.rows; v += 1)
+    for (int u = 0; u < dilated.cols; u += 1) {
+      if (!dilated.at<std::uint8_t>(v, u)) continue;
+      // every stride-th pixel, and every pixel of the dilated mask's border (its extremes)
+      const bool edge = u == 0 || v == 0 || u == dilated.cols - 1 || v == dilated.rows - 1 ||
+                        !dilated.at<std::uint8_t>(v, u - 1) || !dilated.at<std::uint8_t>(v, u + 1) ||
+                        !dilated.at<std::uint8_t>(v - 1, u) || !dilated.at<std::uint8_t>(v + 1, u);
+      if (edge || (u % stride == 0 && v % stride == 0)) rays.push_back({u, v});
+    }
+  const int hull_px = std::max(0, o.hull_mask_px);
+  std::vector<std::vector<Eigen::Vector3d>> kept(rays.size());
+  parallelFor((rays.size() + 63) / 64, o.threads, [&](std::size_t chunk) {
+    for (std::size_t r = chunk * 64; r < std::min(rays.size(), chunk * 64 + 64); ++r) {
+      Eigen::Vector3d origin, dir;
+      if (!pixelRay(pcam, rays[r].u, rays[r].v, &origin, &dir)) continue;
+      double t0 = o.depth_min_m, t1 = o.depth_max_m;
+      if (table) {
+        // down to the table, and support_depth_m into it as completed boxes (the plane's uncertainty)
+        const double nd = table->normal.dot(dir),
+                     h0 = table->normal.dot(origin) - table->offset_m + o.support_depth_m;
+        if (nd < 0) t1 = std::min(t1, h0 / -nd);
+        else if (h0 < 0) t1 = -1;  // below the table looking away from it
+      }
+      if (workspace) clipToWorkspace(*workspace, origin, dir, &t0, &t1);
+      const std::size_t pi =
+          static_cast<std::size_t>(rays[r].v) * static_cast<std::size_t>(pv.mask.width) + static_cast<std::size_t>(rays[r].u);
+      if (!ctx[primary].far_limit.empty()) t1 = std::min(t1, static_cast<double>(ctx[primary].far_limit[pi]));
+      // only where the ray is inside every other view's mask rectangle can it be inside their cones
+      for (std::size_t j = 0; j < views.size() && t1 >= t0; ++j) {
+        const ViewContext& c = ctx[j];
+        if (!c.has_frustum || views[j].camera_index == pv.camera_index) continue;
+        const Eigen::Vector3d a = c.projector.toCamera(origin), b = c.projector.R_camera_base * dir;
+        // each side: k0 + t k1 >= 0
+        const auto side = [&](double k0, double k1) {
+          if (std::abs(k1) < 1e-15) {
+            if (k0 < 0) t1 = -1;
+          } else if (k1 > 0) {
+            t0 = std::max(t0, -k0 / k1);
+          } else {
+            t1 = std::min(t1, -k0 / k1);
+          }
+        };
+        side(a.z() - 1e-6, b.z());
+        side(a.x() - c.fx_lo * a.z(), b.x() - c.fx_lo * b.z());
+        side(c.fx_hi * a.z() - a.x(), c.fx_hi * b.z() - b.x());
+        side(a.y() - c.fy_lo * a.z(), b.y() - c.fy_lo * b.z());
+        side(c.fy_hi * a.z() - a.y(), c.fy_hi * b.z() - b.y());
+      }
+      if (!(t1 >= t0)) continue;
+      const double dt = o.hull_step_m / dir.norm();
+      const int steps = static_cast<int>(std::ceil((t1 - t0) / dt));
+      for (int s = 0; s <= steps; ++s) {
+        const double t = std::min(t1, t0 + s * dt);
+        const Eigen::Vector3d p = origin + t * dir;
+        bool inside = true;
+        for (std::size_t j = 0; j < views.size() && inside; ++j) {
+          if (views[j].camera_index == pv.camera_index) continue;
+          inside = verdict(ctx[j], id, p, hull_px, o, true) != ViewVerdict::kContradicted;
+        }
+        if (inside) kept[r].push_back(p);
+      }
+    }
+  });
+  std::size_t total = 0;
+  for (const auto& k : kept) total += k.size();
+  if (total == 0)
+    return Diagnostics{{scene.root_dir, 0, 0, "objects",
+                        "object " + std::to_string(id) + ": its visual hull is empty (the views' masks do not agree)"}};
+  HullResult out;
+  out.constraining_cameras = cameras.size();
+  out.samples_base.resize(3, static_cast<Eigen::Index>(total));
+  Eigen::Index c = 0;
+  for (const auto& k : kept)
+    for (const auto& p : k) out.samples_base.col(c++) = p;
+  // The object is one body: keep the largest connected part. Apart from it are pockets that no
+  // other view can clear, such as the inside of an object seen through a transparent one.
+  const std::vector<std::uint32_t> label = clusterLabels(out.samples_base, std::max(0.01, 2.5 * o.hull_step_m));
+  std::map<std::uint32_t, std::size_t> sizes;
+  for (const auto l : label) ++sizes[l];
+  if (sizes.size() > 1) {
+    const auto largest = std::max_element(sizes.begin(), sizes.end(), [](const auto& x, const auto& y) {
+                           return x.second < y.second;
+                         })->first;
+    std::vector<char> keep(label.size());
+    for (std::size_t i = 0; i < label.size(); ++i) keep[i] = label[i] == largest;
+    compactColumns(&out.samples_base, keep);
+  }
+  return out;
+}
+
+double coverSilhouettes(OrientedBox* box, const SceneDescription& scene, const std::vector<View>& views,
+                        std::uint32_t id, const PipelineOptions& options) {
+  const Eigen::Vector3d size0 = box->size_m, center0 = box->center_base;
+  Eigen::Vector3d lo = -box->size_m / 2, hi = box->size_m / 2;  // box frame, about center0
+  const Eigen::Matrix3d R = box->R_base_box;
+  for (const auto& view : views) {
+    const InstanceMask& m = view.mask;
+    // the object's pixels in their bounding rectangle
+    const MaskBounds bounds = maskBounds(m, id);
+    if (bounds.pixels == 0) continue;
+    const int u0 = bounds.u0, v0 = bounds.v0, u1 = bounds.u1, v1 = bounds.v1;
+    cv::Mat in(v1 - v0 + 1, u1 - u0 + 1, CV_8U, cv::Scalar(0));
+    for (int v = v0; v <= v1; ++v)
+      for (int u = u0; u <= u1; ++u)
+        if (m.at(u, v) == id) in.at<std::uint8_t>(v - v0, u - u0) = 1;
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(in, labels, stats, centroids, 8, CV_32S);
+    std::vector<char> use(static_cast<std::size_t>(n), 0);
+    int largest = 1;
+    bool any = false;
+    for (int k = 1; k < n; ++k) {
+      const int area = stats.at<int>(k, cv::CC_STAT_AREA);
+      if (area > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = k;
+      if (area >= options.silhouette_min_component_px) use[static_cast<std::size_t>(k)] = 1, any = true;
+    }
+    if (!any && n > 1) use[static_cast<std::size_t>(largest)] = 1;
+    // border pixels of the used components, undistorted, then their convex hull: the box's
+    // projection is convex in undistorted coordinates, so covering the hull's vertices covers all
+    const calib::CameraModel& camera = scene.cameras[view.camera_index].model;
+    std::vector<cv::Point2f> border;
+    for (int y = 0; y < in.rows; ++y)
+      for (int x = 0; x < in.cols; ++x) {
+        const int l = labels.at<int>(y, x);
+        if (l == 0 || !use[static_cast<std::size_t>(l)]) continue;
+        const bool edge = x == 0 || y == 0 || x == in.cols - 1 || y == in.rows - 1 || !labels.at<int>(y, x - 1) ||
+                          !labels.at<int>(y, x + 1) || !labels.at<int>(y - 1, x) || !labels.at<int>(y + 1, x);
+        if (!edge) continue;
+        // the pixel's corners: the box must cover the whole pixel, not only its centre (half a
+        // pixel is half a millimetre at a metre)
+        const double r = 0.5 + std::max(0.0, options.silhouette_dilate_px);
+        for (const double du : {-r, r})
+          for (const double dv : {-r, r}) {
+            const Eigen::Vector2d nrm = camera.undistortNormalized(Eigen::Vector2d(x + u0 + du, y + v0 + dv));
+            if (nrm.allFinite()) border.emplace_back(static_cast<float>(nrm.x()), static_cast<float>(nrm.y()));
+          }
+      }
+    if (border.empty()) continue;
+    std::vector<cv::Point2f> hull;
+    cv::convexHull(border, hull);
+    const Eigen::Vector3d origin = R.transpose() * (camera.T_base_camera.translation() - center0);
+    for (const auto& q : hull) {
+      const Eigen::Vector3d dir = R.transpose() * (camera.T_base_camera.linear() * Eigen::Vector3d(q.x, q.y, 1.0));
+      // the ray's nearest approach to the current box (centre (lo + hi) / 2, half sizes (hi - lo) / 2);
+      // the squared distance is convex in t: golden-section search over the depth range
+      const Eigen::Vector3d mid = (lo + hi) / 2, half = (hi - lo) / 2;
+      const auto dist2 = [&](double t) { return boxDistance2(origin + t * dir - mid, half); };
+      // at the depths the box occupies in this camera: a ray that passes beside the box grows it
+      // sideways, not towards the camera or away from it, where the object is not
+      const Eigen::Vector3d axis = R.transpose() * camera.T_base_camera.linear().col(2);  // optical axis, box frame
+      double a = std::numeric_limits<double>::infinity(), b = -a;
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3d corner(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+        const double depth = axis.dot(corner - origin);
+        a = std::min(a, depth);
+        b = std::max(b, depth);
+      }
+      a = std::max(a, options.depth_min_m);
+      if (!(b > a)) continue;  // the box is behind the camera
+      const double g = (std::sqrt(5.0) - 1) / 2;
+      double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = dist2(x1), f2 = dist2(x2);
+      for (int it = 0; it < 80 && f1 > 0 && f2 > 0; ++it) {
+        if (f1 < f2) {
+          b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = dist2(x1);
+        } else {
+          a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = dist2(x2);
+        }
+      }
+      if (f1 <= 0 || f2 <= 0) continue;  // the ray meets the box
+      const Eigen::Vector3d p = origin + (f1 < f2 ? x1 : x2) * dir;
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  box->center_base = center0 + R * ((lo + hi) / 2);
+  box->size_m = hi - lo;
+  const Eigen::Vector3d grow_lo = -size0 / 2 - lo, grow_hi = hi - size0 / 2;
+  return std::max(grow_lo.maxCoeff(), grow_hi.maxCoeff());
+}
+
+}  // namespace tangent::perception

@@ -1,0 +1,369 @@
+// The multi-view stages on scenes ray-cast here: a table (z = 0) with one axis-aligned block,
+// seen by cameras around it. The block's material decides what its mask pixels measure: its own
+// surface (opaque), the table behind it (transparent) or nothing (dark).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <limits>
+
+#include "tangent/perception/multiview.hpp"
+
+namespace tangent::perception {
+namespace {
+
+enum class Material { kOpaque, kTransparent, kDark };
+
+struct Block {
+  Eigen::Vector3d lo{-0.04, -0.03, 0.0}, hi{0.04, 0.03, 0.10};
+  std::uint32_t id = 1;
+  Material material = Material::kOpaque;
+};
+
+// A camera at `eye` looking at `target`, z up.
+SceneCamera lookAt(const std::string& name, const Eigen::Vector3d& eye, const Eigen::Vector3d& target, int width = 400,
+                   int height = 300, double f = 440) {
+  SceneCamera c;
+  c.model.name = name;
+  c.model.width = width;
+  c.model.height = height;
+  c.model.K << f, 0, width / 2.0 - 0.5, 0, f, height / 2.0 - 0.5, 0, 0, 1;
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  c.model.T_base_camera = Eigen::Isometry3d::Identity();
+  c.model.T_base_camera.linear() << x, y, z;
+  c.model.T_base_camera.translation() = eye;
+  return c;
+}
+
+// ray-box slab test: the entry distance, or infinity
+double hitBlock(const Block& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-12) {
+      if (o[a] < b.lo[a] || o[a] > b.hi[a]) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double ta = (b.lo[a] - o[a]) / d[a], tb = (b.hi[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t0 <= t1 ? t0 : std::numeric_limits<double>::infinity();
+}
+
+// depth along the optical axis and ids of every pixel (pixel centres)
+View render(const SceneCamera& cam, std::size_t camera_index, const std::vector<Block>& blocks) {
+  View v;
+  v.camera_index = camera_index;
+  v.depth.width = v.mask.width = cam.model.width;
+  v.depth.height = v.mask.height = cam.model.height;
+  v.depth.depth_m.assign(static_cast<std::size_t>(cam.model.width * cam.model.height), 0.0f);
+  v.mask.ids.assign(v.depth.depth_m.size(), 0);
+  const Eigen::Vector3d o = cam.model.T_base_camera.translation();
+  for (int y = 0; y < cam.model.height; ++y)
+    for (int x = 0; x < cam.model.width; ++x) {
+      const Eigen::Vector3d n((x - cam.model.cx()) / cam.model.fx(), (y - cam.model.cy()) / cam.model.fy(), 1.0);
+      const Eigen::Vector3d d = cam.model.T_base_camera.linear() * n;  // unit depth per t
+      const double t_table = d.z() < 0 ? -o.z() / d.z() : std::numeric_limits<double>::infinity();
+      double t_first = std::numeric_limits<double>::infinity(), t_solid = t_table;
+      std::uint32_t id = 0;
+      for (const auto& b : blocks) {
+        const double t = hitBlock(b, o, d);
+        if (t < t_first) t_first = t, id = b.id;
+        if (b.material == Material::kOpaque && t < t_solid) t_solid = t;
+      }
+      const std::size_t i = static_cast<std::size_t>(y * cam.model.width + x);
+      v.mask.ids[i] = t_first < t_table ? id : 0;
+      const Block* first = nullptr;
+      for (const auto& b : blocks)
+        if (b.id == v.mask.ids[i]) first = &b;
+      double depth = t_solid;
+      if (first && first->material == Material::kDark) depth = 0;
+      v.depth.depth_m[i] = std::isfinite(depth) ? static_cast<float>(depth) : 0.0f;
+    }
+  return v;
+}
+
+struct Rig {
+  SceneDescription scene;
+  std::vector<View> views;
+};
+
+Rig rig(const std::vector<Block>& blocks, int cameras = 3) {
+  Rig r;
+  r.scene.root_dir = "/virtual";
+  r.scene.frames = {"000000"};
+  for (int k = 0; k < cameras; ++k) {
+    const double a = 2 * M_PI * k / cameras + 0.3;
+    r.scene.cameras.push_back(
+        lookAt("cam" + std::to_string(k), Eigen::Vector3d(0.8 * std::cos(a), 0.8 * std::sin(a), 0.5), Eigen::Vector3d(0, 0, 0.05)));
+    r.views.push_back(render(r.scene.cameras.back(), static_cast<std::size_t>(k), blocks));
+  }
+  return r;
+}
+
+PipelineOptions noiseless() {
+  PipelineOptions o;
+  o.depth_median_px = 0;
+  o.threads = 1;
+  return o;
+}
+
+TEST(Multiview, VerdictsOfAnotherView) {
+  Block b;
+  const Rig r = rig({b});
+  const auto& cam1 = r.scene.cameras[1].model;
+  const View& view1 = r.views[1];
+  const PipelineOptions o = noiseless();
+  // a point on the block's top face is in camera 1's mask
+  EXPECT_EQ(viewVerdict(cam1, view1, 1, Eigen::Vector3d(0, 0, 0.10), o), ViewVerdict::kInMask);
+  // a point on the table far from the block: camera 1 sees the table there, labelled background,
+  // at the point's depth
+  EXPECT_EQ(viewVerdict(cam1, view1, 1, Eigen::Vector3d(0.15, 0.1, 0.0), o), ViewVerdict::kContradicted);
+  // a point hovering above the table: camera 1 sees the table behind it, free space
+  EXPECT_EQ(viewVerdict(cam1, view1, 1, Eigen::Vector3d(0.15, 0.1, 0.05), o), ViewVerdict::kContradicted);
+  // a point inside the block's body, but claimed by another id: the block occludes it in view 1
+  EXPECT_EQ(viewVerdict(cam1, view1, 2, Eigen::Vector3d(0, 0, 0.05), o), ViewVerdict::kOccluded);
+  // behind the camera, and outside its image
+  const Eigen::Vector3d behind = cam1.T_base_camera * Eigen::Vector3d(0, 0, -0.5);
+  EXPECT_EQ(viewVerdict(cam1, view1, 1, behind, o), ViewVerdict::kNoInformation);
+  const Eigen::Vector3d aside = cam1.T_base_camera * Eigen::Vector3d(5, 0, 1);
+  EXPECT_EQ(viewVerdict(cam1, view1, 1, aside, o), ViewVerdict::kNoInformation);
+  // no depth at the pixel: no evidence
+  View holes = view1;
+  std::fill(holes.depth.depth_m.begin(), holes.depth.depth_m.end(), 0.0f);
+  EXPECT_EQ(viewVerdict(cam1, holes, 1, Eigen::Vector3d(0.15, 0.1, 0.0), o), ViewVerdict::kNoInformation);
+  // the table point of a background pixel next to the mask: in the mask within a 2-pixel
+  // tolerance, contradicted without one
+  int bu = -1, bv = -1;
+  for (int y = 1; y + 1 < view1.mask.height && bu < 0; ++y)
+    for (int x = 1; x + 1 < view1.mask.width; ++x)
+      if (view1.mask.at(x, y) == 0 && view1.mask.at(x + 1, y) == 1 && view1.depth.at(x, y) > 0) {
+        bu = x, bv = y;
+        break;
+      }
+  ASSERT_GE(bu, 0);
+  const Eigen::Vector3d table_point = cam1.T_base_camera * cam1.unproject(Eigen::Vector2d(bu, bv), view1.depth.at(bu, bv));
+  PipelineOptions tolerance = o;
+  tolerance.consistency_mask_px = 2;
+  EXPECT_EQ(viewVerdict(cam1, view1, 1, table_point, tolerance), ViewVerdict::kInMask);
+  tolerance.consistency_mask_px = 0;
+  EXPECT_EQ(viewVerdict(cam1, view1, 1, table_point, tolerance), ViewVerdict::kContradicted);
+}
+
+Eigen::Index pointsOf(const LiftedView& l, std::uint32_t id) {
+  for (std::size_t k = 0; k < l.ids.size(); ++k)
+    if (l.ids[k] == id) return l.points[k].cols();
+  return 0;
+}
+
+TEST(Multiview, ConsistencyKeepsAnOpaqueObjectAndDropsWhatIsSeenThroughATransparentOne) {
+  Block opaque;
+  Block glass;
+  glass.id = 2;
+  glass.material = Material::kTransparent;
+  glass.lo = Eigen::Vector3d(-0.03, 0.12, 0.0);
+  glass.hi = Eigen::Vector3d(0.03, 0.18, 0.12);
+  const Rig r = rig({opaque, glass});
+  PipelineOptions o = noiseless();
+  std::vector<LiftedView> lifted;
+  for (const auto& view : r.views) lifted.push_back(liftView(r.scene.cameras[view.camera_index], view, o));
+  std::vector<Eigen::Index> opaque_before, glass_before;
+  for (const auto& l : lifted) {
+    opaque_before.push_back(pointsOf(l, 1));
+    glass_before.push_back(pointsOf(l, 2));
+  }
+  const auto rejections = enforceConsistency(r.scene, r.views, &lifted, o);
+  Eigen::Index glass_after = 0, glass_total = 0;
+  for (std::size_t i = 0; i < lifted.size(); ++i) {
+    // every opaque point is on the block, which every camera sees or is occluded by: none goes
+    EXPECT_EQ(pointsOf(lifted[i], 1), opaque_before[i]) << "view " << i;
+    glass_after += pointsOf(lifted[i], 2);
+    glass_total += glass_before[i];
+  }
+  ASSERT_GT(glass_total, 300);
+  // what the glass's masks measured is the table behind it: the other cameras see that table
+  // as background (or see through it), except where it is behind the glass for them too
+  EXPECT_LT(glass_after, glass_total / 3) << glass_after << " of " << glass_total;
+  // what is kept is the table right behind the glass in the other views too (near its
+  // footprint), or table no other camera sees (nothing can contradict it)
+  std::size_t near = 0, unseen = 0;
+  for (std::size_t i = 0; i < lifted.size(); ++i)
+    for (std::size_t k = 0; k < lifted[i].ids.size(); ++k) {
+      if (lifted[i].ids[k] != 2) continue;
+      for (Eigen::Index c = 0; c < lifted[i].points[k].cols(); ++c) {
+        const Eigen::Vector3d p = lifted[i].points[k].col(c);
+        const Eigen::Vector3d out = (p - glass.hi).cwiseMax(glass.lo - p).cwiseMax(0.0);
+        if (out.norm() < 0.03) {
+          ++near;
+          continue;
+        }
+        for (std::size_t j = 0; j < r.views.size(); ++j) {
+          if (j == i) continue;
+          const auto& cam = r.scene.cameras[j].model;
+          const auto px = cam.project(cam.T_base_camera.inverse() * p);
+          ASSERT_TRUE(!px || px->x() < -0.5 || px->y() < -0.5 || px->x() > cam.width - 0.5 || px->y() > cam.height - 0.5)
+              << p.transpose() << " is far from the glass and in " << cam.name << "'s image";
+        }
+        ++unseen;
+      }
+    }
+  EXPECT_GT(near, 0u);
+  EXPECT_EQ(near + unseen, static_cast<std::size_t>(glass_after));
+  std::size_t counted = 0;
+  for (const auto& rej : rejections) {
+    EXPECT_EQ(rej.id, 2u);
+    EXPECT_NE(rej.from_camera, rej.by_camera);
+    counted += rej.points;
+  }
+  // each rejected point is counted once per camera that contradicted it
+  EXPECT_GE(counted, static_cast<std::size_t>(glass_total - glass_after));
+}
+
+TEST(Multiview, MaskDepthSharesCountValidPixels) {
+  Block dark;
+  dark.material = Material::kDark;
+  Block box;
+  box.id = 2;
+  box.lo = Eigen::Vector3d(-0.03, 0.12, 0.0);
+  box.hi = Eigen::Vector3d(0.03, 0.18, 0.12);
+  const Rig r = rig({dark, box});
+  const auto shares = countMaskDepths(r.views, noiseless());
+  ASSERT_EQ(shares.size(), 2u);
+  EXPECT_EQ(shares[0].first, 1u);
+  EXPECT_GT(shares[0].second.mask_pixels, 100u);
+  EXPECT_EQ(shares[0].second.valid_pixels, 0u);
+  EXPECT_EQ(shares[1].second.valid_pixels, shares[1].second.mask_pixels);
+}
+
+TEST(Multiview, NearestClusterIsKept) {
+  ObjectCloud cloud;
+  const SceneCamera cam = lookAt("c", Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, 0));
+  // a near patch of 400 points at z = 0.1 and a far one of 900 at z = -0.5 (1.5 m away)
+  cloud.points_base.resize(3, 1300);
+  for (int i = 0; i < 1300; ++i) {
+    const double x = 0.005 * (i % 20), y = 0.005 * ((i / 20) % 20);
+    cloud.points_base.col(i) = i < 400 ? Eigen::Vector3d(x, y, 0.1) : Eigen::Vector3d(x + 0.3, y, -0.5 + 0.001 * (i / 400));
+  }
+  PipelineOptions o;
+  EXPECT_EQ(keepNearestCluster(&cloud, cam.model, o), 900u);
+  ASSERT_EQ(cloud.points_base.cols(), 400);
+  EXPECT_NEAR(cloud.points_base.row(2).maxCoeff(), 0.1, 1e-12);
+  // a near speck below cluster_min_share is not a candidate
+  ObjectCloud speck;
+  speck.points_base.resize(3, 1000);
+  for (int i = 0; i < 1000; ++i)
+    speck.points_base.col(i) = i < 50 ? Eigen::Vector3d(0.001 * i, 0, 0.3) : Eigen::Vector3d(0.005 * (i % 30), 0.005 * (i / 30), 0.0);
+  EXPECT_EQ(keepNearestCluster(&speck, cam.model, o), 50u);
+  EXPECT_EQ(speck.points_base.cols(), 950);
+}
+
+// The box of the visual hull holds the whole block, and is within a small factor of it.
+void expectHullHolds(const Block& b, const Rig& r, double max_ratio) {
+  PipelineOptions o = noiseless();
+  constraints::Plane table;
+  table.normal = Eigen::Vector3d::UnitZ();
+  table.offset_m = 0.0;
+  auto hull = visualHull(r.scene, r.views, b.id, table, std::nullopt, o);
+  ASSERT_TRUE(hull) << hull.message();
+  EXPECT_EQ(hull->constraining_cameras, r.views.size());
+  auto box = fitBox(hull->samples_base);
+  ASSERT_TRUE(box) << box.message();
+  OrientedBox grown = *box;
+  coverSilhouettes(&grown, r.scene, r.views, b.id, o);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner((k & 1) ? b.hi.x() : b.lo.x(), (k & 2) ? b.hi.y() : b.lo.y(),
+                                 (k & 4) ? b.hi.z() : b.lo.z());
+    EXPECT_TRUE(grown.contains(corner, 1e-4)) << "corner " << k;
+  }
+  const double truth = (b.hi - b.lo).prod();
+  EXPECT_LE(grown.volume(), max_ratio * truth) << grown.size_m.transpose();
+  // nothing below the table (but the plane's uncertainty)
+  for (Eigen::Index i = 0; i < hull->samples_base.cols(); ++i) ASSERT_GE(hull->samples_base(2, i), -o.support_depth_m - 1e-9);
+}
+
+TEST(Multiview, VisualHullOfADarkObjectHoldsIt) {
+  Block dark;
+  dark.material = Material::kDark;
+  const Rig r = rig({dark}, 4);
+  expectHullHolds(dark, r, 2.5);
+}
+
+TEST(Multiview, VisualHullOfATransparentObjectStopsAtTheSurfaceSeenThroughIt) {
+  Block glass;
+  glass.material = Material::kTransparent;
+  const Rig r = rig({glass}, 3);
+  expectHullHolds(glass, r, 3.0);
+}
+
+TEST(Multiview, OneViewGivesTheConeDownToTheTable) {
+  Block dark;
+  dark.material = Material::kDark;
+  const Rig r = rig({dark}, 1);
+  constraints::Plane table;
+  auto hull = visualHull(r.scene, r.views, 1, table, std::nullopt, noiseless());
+  ASSERT_TRUE(hull) << hull.message();
+  EXPECT_EQ(hull->constraining_cameras, 1u);
+  // the cone reaches from near the camera down to the table
+  const Eigen::Vector3d eye = r.scene.cameras[0].model.T_base_camera.translation();
+  double nearest = 1e9, lowest = 1e9;
+  for (Eigen::Index i = 0; i < hull->samples_base.cols(); ++i) {
+    nearest = std::min(nearest, (hull->samples_base.col(i) - eye).norm());
+    lowest = std::min(lowest, hull->samples_base(2, i));
+  }
+  EXPECT_LT(nearest, 0.2);
+  EXPECT_NEAR(lowest, 0.0, 0.005);
+}
+
+TEST(Multiview, VisualHullOfAnUnseenObjectIsAnError) {
+  const Rig r = rig({Block{}}, 2);
+  auto hull = visualHull(r.scene, r.views, 7, std::nullopt, std::nullopt, noiseless());
+  ASSERT_FALSE(hull);
+  EXPECT_NE(hull.message().find("in no mask"), std::string::npos) << hull.message();
+}
+
+TEST(Multiview, SilhouetteCoverGrowsATooSmallBoxAndLeavesACoveringOne) {
+  Block b;
+  const Rig r = rig({b}, 3);
+  PipelineOptions o = noiseless();
+  o.silhouette_dilate_px = 0.0;
+  // the block shrunk by 1 cm on every side
+  OrientedBox small;
+  small.center_base = (b.lo + b.hi) / 2;
+  small.size_m = (b.hi - b.lo).array() - 0.02;
+  const double growth = coverSilhouettes(&small, r.scene, r.views, b.id, o);
+  EXPECT_GT(growth, 0.005);
+  // every mask pixel's ray now meets the box: sample them
+  for (const auto& view : r.views) {
+    const auto& cam = r.scene.cameras[view.camera_index].model;
+    for (int y = 0; y < view.mask.height; ++y)
+      for (int x = 0; x < view.mask.width; ++x) {
+        if (view.mask.at(x, y) != b.id) continue;
+        const Eigen::Vector3d o3 = cam.T_base_camera.translation();
+        const Eigen::Vector3d d = cam.T_base_camera.linear() * Eigen::Vector3d((x - cam.cx()) / cam.fx(), (y - cam.cy()) / cam.fy(), 1);
+        Block hull_box;
+        const Eigen::Matrix3d R = small.R_base_box;
+        // the box in its own frame is axis-aligned: test the ray there
+        hull_box.lo = -small.size_m / 2 - Eigen::Vector3d::Constant(1e-9);
+        hull_box.hi = small.size_m / 2 + Eigen::Vector3d::Constant(1e-9);
+        ASSERT_TRUE(std::isfinite(hitBlock(hull_box, R.transpose() * (o3 - small.center_base), R.transpose() * d)))
+            << cam.name << " pixel " << x << "," << y;
+      }
+  }
+  // the true block (grown by a pixel's footprint) already covers its masks: it does not move
+  OrientedBox whole;
+  whole.center_base = (b.lo + b.hi) / 2;
+  whole.size_m = (b.hi - b.lo).array() + 0.01;
+  EXPECT_EQ(coverSilhouettes(&whole, r.scene, r.views, b.id, o), 0.0);
+}
+
+TEST(Multiview, VerdictNamesAreStable) {
+  EXPECT_STREQ(toString(ViewVerdict::kContradicted), "contradicted");
+  EXPECT_STREQ(toString(ViewVerdict::kInMask), "in_mask");
+}
+
+}  // namespace
+}  // namespace tangent::perception
