@@ -80,6 +80,9 @@ void drawBox(cv::Mat* image, const calib::CameraModel& camera, const BoxFit& fit
   const auto corners = boxCorners(fit.box);
   const Eigen::Isometry3d T_camera_base = camera.T_base_camera.inverse();
   const cv::Scalar colour = idColour(fit.id);
+  // a box from the visual hull (no usable depth) is dashed: it bounds where the object can be,
+  // not where its surface was measured
+  const bool dashed = fit.source.method == constraints::BoxSourceMethod::kHull;
   for (const auto& e : kEdges) {
     const Eigen::Vector3d a = T_camera_base * corners[static_cast<std::size_t>(e[0])];
     const Eigen::Vector3d b = T_camera_base * corners[static_cast<std::size_t>(e[1])];
@@ -88,7 +91,7 @@ void drawBox(cv::Mat* image, const calib::CameraModel& camera, const BoxFit& fit
     for (int k = 1; k <= kPieces; ++k) {
       const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(k) / kPieces);
       const auto next = p.z() > 0.01 ? camera.project(p) : std::nullopt;
-      if (prev && next)
+      if (prev && next && (!dashed || k % 2 == 1))
         cv::line(*image, cv::Point2d(prev->x(), prev->y()), cv::Point2d(next->x(), next->y()), colour, 2,
                  cv::LINE_AA);
       prev = next;
@@ -97,7 +100,7 @@ void drawBox(cv::Mat* image, const calib::CameraModel& camera, const BoxFit& fit
   const Eigen::Vector3d c = T_camera_base * fit.box.center_base;
   if (c.z() > 0.01) {
     if (const auto px = camera.project(c))
-      cv::putText(*image, fit.name, cv::Point2d(px->x(), px->y()), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+      cv::putText(*image, dashed ? fit.name + " (hull)" : fit.name, cv::Point2d(px->x(), px->y()), cv::FONT_HERSHEY_SIMPLEX, 0.6,
                   cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
   }
 }
@@ -222,7 +225,7 @@ std::string summaryTable(const SceneResult& result) {
                     toString(c.role));
     }
     out << std::left << std::setw(16) << c.name << std::right << std::setw(6) << c.id << std::setw(10)
-        << toString(c.role) << std::setw(9) << c.points_base.cols() << std::setw(7) << c.views.size()
+        << toString(c.role) << std::setw(9) << c.points_base.cols() << std::setw(7) << c.cameras_seeing
         << std::setw(24) << size << std::setw(12) << volume << std::setw(19) << method << std::setw(12) << depth
         << "  " << completion << '\n';
   }

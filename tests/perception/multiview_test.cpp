@@ -13,7 +13,7 @@
 namespace tangent::perception {
 namespace {
 
-enum class Material { kOpaque, kTransparent, kDark };
+enum class Material { kOpaque, kTransparent, kDark, kSpecular };
 
 struct Block {
   Eigen::Vector3d lo{-0.04, -0.03, 0.0}, hi{0.04, 0.03, 0.10};
@@ -82,6 +82,8 @@ View render(const SceneCamera& cam, std::size_t camera_index, const std::vector<
         if (b.id == v.mask.ids[i]) first = &b;
       double depth = t_solid;
       if (first && first->material == Material::kDark) depth = 0;
+      // a specular object: patches of 8 x 8 pixels, one in three, read a reflection 0.4 m behind it
+      if (first && first->material == Material::kSpecular && (x / 8 + y / 8) % 3 == 0) depth = t_first + 0.4;
       v.depth.depth_m[i] = std::isfinite(depth) ? static_cast<float>(depth) : 0.0f;
     }
   return v;
@@ -221,6 +223,35 @@ TEST(Multiview, ConsistencyKeepsAnOpaqueObjectAndDropsWhatIsSeenThroughATranspar
   }
   // each rejected point is counted once per camera that contradicted it
   EXPECT_GE(counted, static_cast<std::size_t>(glass_total - glass_after));
+}
+
+TEST(Multiview, ConsistencyDropsTheFarReturnsOfASpecularObject) {
+  Block metal;
+  metal.material = Material::kSpecular;
+  const Rig r = rig({metal}, 3);
+  PipelineOptions o = noiseless();
+  std::vector<LiftedView> lifted;
+  Eigen::Index before = 0, after = 0;
+  for (const auto& view : r.views) {
+    lifted.push_back(liftView(r.scene.cameras[view.camera_index], view, o));
+    before += pointsOf(lifted.back(), 1);
+  }
+  enforceConsistency(r.scene, r.views, &lifted, o);
+  for (const auto& l : lifted) {
+    after += pointsOf(l, 1);
+    for (std::size_t k = 0; k < l.ids.size(); ++k)
+      for (Eigen::Index c = 0; c < l.points[k].cols(); ++c) {
+        const Eigen::Vector3d p = l.points[k].col(c);
+        // a reflection that reads below the table is hidden from the others by the table (they
+        // cannot tell); the pipeline's table band drops it
+        if (p.z() < PipelineOptions{}.table_band_m) continue;
+        const Eigen::Vector3d out = (p - metal.hi).cwiseMax(metal.lo - p).cwiseMax(0.0);
+        ASSERT_LT(out.norm(), 1e-3) << "a far return was kept: " << p.transpose();
+      }
+  }
+  // about a third were reflections; the true surface stays
+  EXPECT_LT(after, before * 3 / 4);
+  EXPECT_GT(after, before / 2);
 }
 
 TEST(Multiview, MaskDepthSharesCountValidPixels) {

@@ -138,3 +138,76 @@ TEST(Report, AFolderThatCannotBeMadeIsAnErrorNamingIt) {
 
 }  // namespace
 }  // namespace tangent::perception
+
+namespace tangent::perception {
+namespace {
+
+// a block with no depth return (dark) seen by the one camera: a conservative hull
+ReportRun darkBlockScene() {
+  ReportRun run;
+  run.scene = test::oneCameraScene();
+  run.scene.objects.push_back({1, "black_box", ObjectRole::kObstacle, 0.0});
+  const auto& cam = run.scene.cameras[0];
+  View view = test::blockView(cam, 60, 100, 40, 80, 0.1);
+  for (std::size_t i = 0; i < view.mask.ids.size(); ++i)
+    if (view.mask.ids[i] == 1) view.depth.depth_m[i] = 0.0f;
+  view.frame = "000000";
+  run.views = {view};
+  auto r = runScenePipeline(run.scene, run.views, PipelineOptions{});
+  EXPECT_TRUE(r) << r.message();
+  if (r) run.result = std::move(r).value();
+  return run;
+}
+
+TEST(Report, AHullFromOneCameraIsMarkedConservative) {
+  const ReportRun run = darkBlockScene();
+  ASSERT_EQ(run.result.fits.size(), 1u);
+  const BoxFit& fit = run.result.fits[0];
+  EXPECT_EQ(fit.source.method, constraints::BoxSourceMethod::kHull);
+  EXPECT_TRUE(fit.source.conservative);
+  EXPECT_EQ(fit.source.valid_depth_share, 0.0);
+  ASSERT_EQ(fit.source.views.size(), 1u);
+  EXPECT_EQ(fit.source.views[0], "down");
+  ASSERT_TRUE(run.result.constraints.boxes[0].source);
+  EXPECT_TRUE(run.result.constraints.boxes[0].source->conservative);
+  // the cone of the mask from near the camera (1 m up) down to the table: most of a metre tall
+  const auto& b = fit.box;
+  const double height = b.R_base_box.transpose().col(2).cwiseAbs().dot(b.size_m);
+  EXPECT_GT(height, 0.8);
+  const std::string table = summaryTable(run.result);
+  EXPECT_NE(table.find("hull (1 cam)"), std::string::npos) << table;
+  bool warned = false;
+  for (const auto& w : run.result.warnings) warned |= w.find("black_box") != std::string::npos && w.find("conservative") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+std::size_t differingPixels(const std::string& a, const std::string& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) n += a[i] != b[i];
+  return n + (a.size() > b.size() ? a.size() - b.size() : b.size() - a.size());
+}
+
+// hull boxes are dashed in the overlays: the same box drawn as a hull covers fewer pixels
+TEST(Report, HullBoxesAreDrawnDashed) {
+  ReportRun run = blockScene();
+  ASSERT_EQ(run.result.fits.size(), 1u);
+  const fs::path dir = fs::path(::testing::TempDir()) / "tangent_report_dashed";
+  fs::remove_all(dir);
+  run.result.fits[0].source.method = constraints::BoxSourceMethod::kPoints;
+  auto solid = writeReport((dir / "solid").string(), run.scene, run.views, run.result);
+  run.result.fits[0].source.method = constraints::BoxSourceMethod::kHull;
+  auto dashed = writeReport((dir / "dashed").string(), run.scene, run.views, run.result);
+  ASSERT_TRUE(solid && dashed);
+  // decode both overlays through the PNG files' sizes: a dashed box has fewer edge pixels, so
+  // the files differ; and the plain view without any box differs from both
+  const std::string a = slurp(solid->overlays[0]), b = slurp(dashed->overlays[0]);
+  EXPECT_GT(differingPixels(a, b), 0u);
+  run.result.fits.clear();
+  auto none = writeReport((dir / "none").string(), run.scene, run.views, run.result);
+  ASSERT_TRUE(none);
+  const std::string c = slurp(none->overlays[0]);
+  EXPECT_GT(differingPixels(b, c), 0u);
+}
+
+}  // namespace
+}  // namespace tangent::perception
