@@ -85,7 +85,7 @@ struct PipelineOptions {
   double free_space_fraction = 0.5;    // share of the gap samples seen free that means "hovering"
   // a completed box reaches this far into the table: the plane is fitted to noisy points and is
   // good to about a millimetre, and a box that reaches into the table costs the robot nothing
-  double support_depth_m = 0.002;
+  double support_depth_m = 0.001;
   // constraint set
   double clearance_m = 0.02;           // the constraint set's top-level margin
   std::optional<constraints::Workspace> workspace;
