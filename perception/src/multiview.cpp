@@ -503,6 +503,18 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
                         !dilated.at<std::uint8_t>(v - 1, u) || !dilated.at<std::uint8_t>(v + 1, u);
       if (edge || (u % stride == 0 && v % stride == 0)) rays.push_back({u, v});
     }
+  // Bounded work for any mask: at most kMaxRays rays (a mask covering the whole image would cast
+  // 100k) and kMaxSteps samples per ray (a ray from 0.1 m to 6 m at 4 mm has 1500); beyond
+  // that the rays thin out evenly and the samples spread, which only coarsens the hull of
+  // objects far larger than any a robot reaches around.
+  constexpr std::size_t kMaxRays = 8000;
+  constexpr double kMaxSteps = 512;
+  if (rays.size() > kMaxRays) {
+    const std::size_t every = (rays.size() + kMaxRays - 1) / kMaxRays;
+    std::size_t n = 0;
+    for (std::size_t r = 0; r < rays.size(); r += every) rays[n++] = rays[r];
+    rays.resize(n);
+  }
   const int hull_px = std::max(0, o.hull_mask_px);
   std::vector<std::vector<Eigen::Vector3d>> kept(rays.size());
   parallelFor((rays.size() + 63) / 64, o.threads, [&](std::size_t chunk) {
@@ -543,7 +555,7 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
         side(c.fy_hi * a.z() - a.y(), c.fy_hi * b.z() - b.y());
       }
       if (!(t1 >= t0)) continue;
-      const double dt = o.hull_step_m / dir.norm();
+      const double dt = std::max(o.hull_step_m / dir.norm(), (t1 - t0) / kMaxSteps);
       const int steps = static_cast<int>(std::ceil((t1 - t0) / dt));
       for (int s = 0; s <= steps; ++s) {
         const double t = std::min(t1, t0 + s * dt);
