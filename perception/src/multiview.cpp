@@ -450,7 +450,7 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
     if (count > primary_pixels) primary = j, primary_pixels = count;
   }
   if (primary == views.size())
-    return Diagnostics{{scene.root_dir, 0, 0, "objects", "object " + std::to_string(id) + " is in no mask"}};
+    return Diagnostics{{scene.root_dir, 0, 0, "objects", "id " + std::to_string(id) + " is in no mask"}};
 
   // far limits: a depth measured inside the object's mask that another camera contradicts is a
   // surface seen through the object, so the object is in front of it
@@ -492,29 +492,36 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
   struct Pixel {
     int u, v;
   };
-  std::vector<Pixel> rays;
+  // Rays: every pixel of the dilated mask's border (its extremes) and every stride-th pixel
+  // inside. Bounded work for any mask: at most kMaxRays of each (a mask over the whole image
+  // would cast 200k), thinned evenly beyond that, and kMaxSteps samples per ray (a ray from
+  // 0.1 m to 6 m at 4 mm has 1500), spread evenly beyond that. At the default stride the interior
+  // thins for masks over about 32k pixels (a 20 cm object at 1 m for a 900 px focal length);
+  // the border only past 8000 border pixels.
+  constexpr std::size_t kMaxRays = 8000;
+  constexpr double kMaxSteps = 512;
+  std::vector<Pixel> border, interior;
   const int stride = std::max(1, o.hull_stride_px);
-  for (int v = 0; v < dilated.rows; v += 1)
-    for (int u = 0; u < dilated.cols; u += 1) {
+  for (int v = 0; v < dilated.rows; ++v)
+    for (int u = 0; u < dilated.cols; ++u) {
       if (!dilated.at<std::uint8_t>(v, u)) continue;
-      // every stride-th pixel, and every pixel of the dilated mask's border (its extremes)
       const bool edge = u == 0 || v == 0 || u == dilated.cols - 1 || v == dilated.rows - 1 ||
                         !dilated.at<std::uint8_t>(v, u - 1) || !dilated.at<std::uint8_t>(v, u + 1) ||
                         !dilated.at<std::uint8_t>(v - 1, u) || !dilated.at<std::uint8_t>(v + 1, u);
-      if (edge || (u % stride == 0 && v % stride == 0)) rays.push_back({u, v});
+      if (edge) border.push_back({u, v});
+      else if (u % stride == 0 && v % stride == 0) interior.push_back({u, v});
     }
-  // Bounded work for any mask: at most kMaxRays rays (a mask covering the whole image would cast
-  // 100k) and kMaxSteps samples per ray (a ray from 0.1 m to 6 m at 4 mm has 1500); beyond
-  // that the rays thin out evenly and the samples spread, which only coarsens the hull of
-  // objects far larger than any a robot reaches around.
-  constexpr std::size_t kMaxRays = 8000;
-  constexpr double kMaxSteps = 512;
-  if (rays.size() > kMaxRays) {
-    const std::size_t every = (rays.size() + kMaxRays - 1) / kMaxRays;
+  const auto thin = [&](std::vector<Pixel>* list) {
+    if (list->size() <= kMaxRays) return;
+    const std::size_t every = (list->size() + kMaxRays - 1) / kMaxRays;
     std::size_t n = 0;
-    for (std::size_t r = 0; r < rays.size(); r += every) rays[n++] = rays[r];
-    rays.resize(n);
-  }
+    for (std::size_t r = 0; r < list->size(); r += every) (*list)[n++] = (*list)[r];
+    list->resize(n);
+  };
+  thin(&border);
+  thin(&interior);
+  std::vector<Pixel> rays = std::move(border);
+  rays.insert(rays.end(), interior.begin(), interior.end());
   const int hull_px = std::max(0, o.hull_mask_px);
   std::vector<std::vector<Eigen::Vector3d>> kept(rays.size());
   parallelFor((rays.size() + 63) / 64, o.threads, [&](std::size_t chunk) {
@@ -573,7 +580,7 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
   for (const auto& k : kept) total += k.size();
   if (total == 0)
     return Diagnostics{{scene.root_dir, 0, 0, "objects",
-                        "object " + std::to_string(id) + ": its visual hull is empty (the views' masks do not agree)"}};
+                        "the visual hull of id " + std::to_string(id) + " is empty (the views' masks do not agree)"}};
   HullResult out;
   out.constraining_cameras = cameras.size();
   out.samples_base.resize(3, static_cast<Eigen::Index>(total));
@@ -634,7 +641,7 @@ double coverSilhouettes(OrientedBox* box, const SceneDescription& scene, const s
                           !labels.at<int>(y, x + 1) || !labels.at<int>(y - 1, x) || !labels.at<int>(y + 1, x);
         if (!edge) continue;
         // the pixel's corners: the box must cover the whole pixel, not only its centre (half a
-        // pixel is half a millimetre at a metre)
+        // pixel is 0.5 to 0.8 mm at a metre for 910 to 612 px focal lengths)
         const double r = 0.5 + std::max(0.0, options.silhouette_dilate_px);
         for (const double du : {-r, r})
           for (const double dv : {-r, r}) {

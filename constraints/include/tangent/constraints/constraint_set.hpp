@@ -37,7 +37,10 @@ struct BoxSource {
   BoxSourceMethod method = BoxSourceMethod::kPoints;
   std::vector<std::string> views;      // names of the cameras whose masks hold the object
   double valid_depth_share = 0.0;      // of the object's mask pixels: with a valid depth, in [0, 1]
-  double consistent_depth_share = 0.0; // of the mask pixels: valid and not contradicted by another view
+  // of the mask pixels: the share whose depth became one of the object's points, i.e. survived
+  // the edge and flying-pixel tests, no other view contradicted it, and it is off the table
+  // (and in the nearest cluster, for an object one camera sees)
+  double consistent_depth_share = 0.0;
   bool conservative = false;           // a hull from one view only: the cone down to the table
 };
 

@@ -51,7 +51,8 @@ struct HullResult {
 
 // The visual hull of object `id`: samples along the rays of its (dilated) mask in the view with
 // the most mask pixels, kept where no other view contradicts them (the cone test of viewVerdict
-// on hull_mask_px-dilated masks), between depth_min_m and the table plane, inside `workspace`.
+// on hull_mask_px-dilated masks), between depth_min_m and support_depth_m into the table plane,
+// inside `workspace`.
 // A ray stops where its own view measured a depth that another view contradicts (the surface
 // seen through the object is behind it). Error when no view's mask holds the object or no sample
 // survives.
