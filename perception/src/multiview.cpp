@@ -253,10 +253,10 @@ std::vector<std::uint32_t> clusterLabels(const Eigen::Ref<const Eigen::Matrix3Xd
   std::vector<std::uint32_t> point_cell(static_cast<std::size_t>(n));
   std::vector<std::array<std::int64_t, 3>> cells;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Vector3d c = ((pts.col(i) - lo) * inv).array().floor();
-    const std::array<std::int64_t, 3> xyz{std::min<std::int64_t>(static_cast<std::int64_t>(c.x()), (1 << 21) - 2),
-                                          std::min<std::int64_t>(static_cast<std::int64_t>(c.y()), (1 << 21) - 2),
-                                          std::min<std::int64_t>(static_cast<std::int64_t>(c.z()), (1 << 21) - 2)};
+    // clamped before the conversion: a cell index past 2^21 (40 km of 2 cm cells) shares the last cell
+    const Eigen::Vector3d c = ((pts.col(i) - lo) * inv).array().floor().min(static_cast<double>((1 << 21) - 2));
+    const std::array<std::int64_t, 3> xyz{static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()),
+                                          static_cast<std::int64_t>(c.z())};
     auto [it, fresh] = cell_of.try_emplace(key(xyz[0], xyz[1], xyz[2]), static_cast<std::uint32_t>(cells.size()));
     if (fresh) cells.push_back(xyz);
     point_cell[static_cast<std::size_t>(i)] = it->second;
