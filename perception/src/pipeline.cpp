@@ -790,12 +790,13 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
         source.method = constraints::BoxSourceMethod::kPointsAndSilhouette;
       cover_ms[i] = msSince(tc);
     }
-    for (const std::size_t c : camera_list)
-      for (const auto& view : views)
-        if (view.camera_index == c && std::find(view.mask.ids.begin(), view.mask.ids.end(), cloud.id) != view.mask.ids.end()) {
-          source.views.push_back(scene.cameras[c].model.name);
-          break;
-        }
+    // the cameras whose masks hold the object: each lifted view already lists its mask's ids
+    for (const auto& l : lifted) {
+      const std::string& name = scene.cameras[l.camera_index].model.name;
+      if (std::binary_search(l.ids.begin(), l.ids.end(), cloud.id) &&
+          std::find(source.views.begin(), source.views.end(), name) == source.views.end())
+        source.views.push_back(name);
+    }
     std::sort(source.views.begin(), source.views.end());
     fit.box.size_m.array() += 2 * cloud.margin_m;
     fit.source = source;
