@@ -1,9 +1,12 @@
 # tangent::perception — depth/mask I/O, scene description, lifting, multi-view fusion, filtering,
 # table plane, minimum oriented boxes, the scene pipeline. Uses constraints only for the
 # constraint-set model and calib only for the camera model. OpenCV (image decoding) and libpng
-# stay private and out of the public headers. The cleaning and plane stages implement PCL's
-# definitions without PCL (a grid kNN and a sub-sampled RANSAC are several times faster, and
-# consumers do not inherit PCL's VTK and MPI); tests check them against PCL itself.
+# stay private and out of the public headers. PCL is not linked: the voxel grid, the statistical
+# outlier removal and the RANSAC plane (src/cloud_filters.cpp) are our implementations of PCL's
+# definitions, because Debian's PCL config drags VTK and MPI into every consumer, and they measure
+# faster than PCL (tests/benchmarks/slow_input_benchmark.cpp). PCL is only the tests' reference
+# (tests/perception/cloud_filters_test.cpp) and the benchmark's baseline; see
+# perception/README.md#pcl-the-reference-not-a-dependency.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 # palette PNG masks are read with libpng: cv::imread would turn their indices (= ids) into colours
 find_package(PNG REQUIRED)

@@ -1,6 +1,9 @@
 // The cleaning and plane stages of the pipeline: voxel grid, statistical outlier removal,
-// RANSAC table plane. (These replaced PCL's VoxelGrid-like sort, StatisticalOutlierRemoval and
-// SACSegmentation, with the same definitions: see each function.)
+// RANSAC table plane. These are our own implementations of PCL's definitions (pcl::VoxelGrid,
+// pcl::StatisticalOutlierRemoval, pcl::SACSegmentation with a plane model; see each function),
+// not PCL: the library does not link PCL. PCL is their test reference
+// (tests/perception/cloud_filters_test.cpp) and benchmark baseline
+// (tests/benchmarks/slow_input_benchmark.cpp).
 
 #include <Eigen/Eigenvalues>
 
@@ -8,6 +11,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -21,189 +26,420 @@ using Cell = std::array<std::int64_t, 3>;
 // std::array's == is a memcmp call; these keys are compared for every point
 bool sameCell(const Cell& a, const Cell& b) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
 
-std::size_t hashCell(const Cell& c) {
-  std::uint64_t h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^
-                    static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^
-                    static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
-  return static_cast<std::size_t>(h ^ (h >> 29));
+// Stable LSD radix sort of (key, index) pairs by key, in passes of at most 11 bits over the
+// `bits` low bits that the keys use: linear in the points for any spread of the cloud.
+void radixSortByKey(std::vector<std::uint64_t>* keys, std::vector<std::uint32_t>* index, int bits) {
+  if (bits <= 0) return;
+  const int passes = (bits + 10) / 11;
+  const int digit = (bits + passes - 1) / passes;
+  const std::uint64_t mask = (std::uint64_t{1} << digit) - 1;
+  const std::size_t n = keys->size();
+  std::vector<std::uint64_t> keys_out(n);
+  std::vector<std::uint32_t> index_out(n);
+  std::vector<std::size_t> start(static_cast<std::size_t>(mask) + 1);
+  for (int pass = 0; pass < passes; ++pass) {
+    const int shift = pass * digit;
+    std::fill(start.begin(), start.end(), 0);
+    for (const std::uint64_t k : *keys) ++start[static_cast<std::size_t>((k >> shift) & mask)];
+    std::size_t sum = 0;
+    for (std::size_t& s : start) {
+      const std::size_t count = s;
+      s = sum;
+      sum += count;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t k = (*keys)[i];
+      const std::size_t to = start[static_cast<std::size_t>((k >> shift) & mask)]++;
+      keys_out[to] = k;
+      index_out[to] = (*index)[i];
+    }
+    keys->swap(keys_out);
+    index->swap(index_out);
+  }
 }
 
-// Exact k nearest neighbours on a uniform grid of cells of `cell_m`: the query's cell, then
-// shells of cells around it, until the k-th distance found is within the shell radius (every
-// unvisited point is at least radius away). The centroids of a voxel grid are about one per voxel,
-// so with cells of 2.5 voxels nearly every query ends after the first shell (27 cells); PCL's
-// k-d tree (one build per object plus a tree descent per query) cost most of the cleaning stage.
-// The points are copied in cell order, so a cell's points are contiguous.
-class GridKnn {
+int bitWidth(std::uint64_t v) {
+  int bits = 0;
+  for (; v != 0; v >>= 1) ++bits;
+  return bits;
+}
+
+// v << bits, and v >> bits, defined for every bits >= 0 (a shift by 64 is not, in C++)
+std::uint64_t shiftLeft(std::uint64_t v, int bits) { return bits >= 64 ? 0 : v << bits; }
+std::uint64_t shiftRight(std::uint64_t v, int bits) { return bits >= 64 ? 0 : v >> bits; }
+std::uint64_t lowBits(int bits) { return bits >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1; }
+
+// Exact k nearest neighbours with a k-d tree: median splits along the widest extent of each
+// node's points, leaves of up to kLeaf points, stored in tree order. A query starts in its own
+// leaf and visits another subtree only when the subtree's lower bound on the distance (the
+// per-axis offsets of the cuts on the way, Arya and Mount's incremental distance) is below the
+// k-th distance found so far. The cost of a query does not depend on how far its neighbours are:
+// the grid below, alone, walked shells of empty 1 cm cells out to an isolated point's
+// neighbours, which took seconds on a cloud spread over metres (issue #10). It serves sparse
+// clouds whole, and the grid's queries that end without k neighbours within one cell.
+class KdTree {
  public:
-  GridKnn(const Eigen::Matrix3Xd& points, double cell_m) : cell_m_(cell_m) {
-    const Eigen::Index n = points.cols();
-    cells_.resize(static_cast<std::size_t>(n));
-    for (Eigen::Index i = 0; i < n; ++i) cells_[static_cast<std::size_t>(i)] = cellOf(points.col(i));
-    // points grouped by cell: sorted by cell, then one hash entry per occupied cell
-    order_.resize(static_cast<std::size_t>(n));
-    for (Eigen::Index i = 0; i < n; ++i) order_[static_cast<std::size_t>(i)] = i;
-    std::sort(order_.begin(), order_.end(), [&](Eigen::Index a, Eigen::Index b) {
-      return cells_[static_cast<std::size_t>(a)] < cells_[static_cast<std::size_t>(b)];
-    });
-    sorted_.resize(3, n);
-    for (Eigen::Index j = 0; j < n; ++j) sorted_.col(j) = points.col(order_[static_cast<std::size_t>(j)]);
-    // the table is sized by the occupied cells (several points each), at most half full
-    std::size_t occupied = 0;
-    for (std::size_t k = 0; k < order_.size(); ++k)
-      occupied += k == 0 || !sameCell(cellAt(k), cellAt(k - 1)) ? 1u : 0u;
-    capacity_ = 16;
-    while (capacity_ < 2 * occupied) capacity_ *= 2;
-    table_.assign(capacity_, Range{});
-    for (std::size_t k = 0; k < order_.size();) {
-      const Cell& c = cellAt(k);
-      std::size_t end = k;
-      while (end < order_.size() && sameCell(cellAt(end), c)) ++end;
-      std::size_t slot = hashCell(c) & (capacity_ - 1);
-      while (table_[slot].count > 0) slot = (slot + 1) & (capacity_ - 1);
-      table_[slot] = Range{c, k, end - k};
-      k = end;
+  explicit KdTree(const Eigen::Matrix3Xd& points) {
+    const std::size_t n = static_cast<std::size_t>(points.cols());
+    std::vector<Entry> entries(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto c = points.col(static_cast<Eigen::Index>(i));
+      entries[i] = Entry{{c.x(), c.y(), c.z()}, static_cast<std::uint32_t>(i)};
     }
-    lo_ = hi_ = cells_.empty() ? Cell{0, 0, 0} : cells_[0];
-    for (const Cell& c : cells_)
-      for (int a = 0; a < 3; ++a) {
-        lo_[static_cast<std::size_t>(a)] = std::min(lo_[static_cast<std::size_t>(a)], c[static_cast<std::size_t>(a)]);
-        hi_[static_cast<std::size_t>(a)] = std::max(hi_[static_cast<std::size_t>(a)], c[static_cast<std::size_t>(a)]);
-      }
-  }
-
-  // The k smallest squared distances from point `query` (itself included: distance 0), in the
-  // first k entries of *candidates, in no particular order. Every point of a shell of cells is a
-  // candidate; the k smallest are selected once per shell (nth_element), not kept sorted on the
-  // way (which was a dependent chain of swaps per accepted candidate).
-  void search(Eigen::Index query, std::size_t k, std::vector<double>* candidates) const {
-    candidates->clear();
-    const Eigen::Vector3d q = sorted_.col(position(query));
-    const Cell& centre = cells_[static_cast<std::size_t>(query)];
-    std::int64_t reach = 0;  // how far the cloud extends from the centre cell, in cells
-    for (std::size_t a = 0; a < 3; ++a) reach = std::max({reach, centre[a] - lo_[a], hi_[a] - centre[a]});
-    // the first pass takes the centre cell and its first shell at once
-    for (std::int64_t r = std::min<std::int64_t>(1, reach), inner = -1; r <= reach; inner = r, ++r) {
-      for (std::int64_t dx = -r; dx <= r; ++dx)
-        for (std::int64_t dy = -r; dy <= r; ++dy)
-          for (std::int64_t dz = -r; dz <= r; ++dz) {
-            if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) <= inner) continue;  // seen
-            const Range* range = find(Cell{centre[0] + dx, centre[1] + dy, centre[2] + dz});
-            if (!range) continue;
-            for (std::size_t j = range->begin; j < range->begin + range->count; ++j)
-              candidates->push_back((sorted_.col(static_cast<Eigen::Index>(j)) - q).squaredNorm());
-          }
-      if (candidates->size() < k) continue;
-      std::nth_element(candidates->begin(), candidates->begin() + static_cast<std::ptrdiff_t>(k - 1),
-                       candidates->end());
-      // every point not yet visited is at least r cells away
-      const double radius = static_cast<double>(r) * cell_m_;
-      if ((*candidates)[k - 1] <= radius * radius || r == reach) return;
+    nodes_.reserve(2 * (n / kLeaf + 1));
+    if (n > 0) build(&entries, 0, n);
+    xyz_.resize(3 * n);
+    ids_.resize(n);
+    positions_.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      for (int a = 0; a < 3; ++a) xyz_[3 * j + static_cast<std::size_t>(a)] = entries[j].p[a];
+      ids_[j] = entries[j].id;
+      positions_[entries[j].id] = static_cast<std::uint32_t>(j);
     }
   }
 
-  // For every point, the sum of the square roots of the k smallest squared distances that
-  // search() finds, into (*sums)[point]. Queries go cell by cell, so the 27 cells around a cell
-  // are looked up once for all its points; and only the candidates within one cell width are
-  // kept: every point that close is in those cells, so when there are k of them they hold the k
-  // nearest (search()'s first-shell answer, from a third of its candidates). Otherwise search().
+  // The sum of the square roots of the k smallest squared distances from input point i (itself
+  // included); *heap holds k values, scratch.
+  double sumOfNearest(std::size_t i, std::vector<double>* heap) const {
+    std::fill(heap->begin(), heap->end(), std::numeric_limits<double>::infinity());
+    double offsets[3] = {0.0, 0.0, 0.0};
+    search(0, point(positions_[i]), 0.0, offsets, heap);
+    double sum = 0.0;
+    for (const double d : *heap) sum += std::sqrt(d);
+    return sum;
+  }
+
+  // For every point, the sum of the square roots of the k smallest squared distances from it
+  // (itself included: distance 0), into (*sums)[point], in no particular order of the terms.
+  // Queries go leaf by leaf, and each starts in its own leaf: its points, then up the ancestors,
+  // the other child of each where it is nearer than the k-th distance so far (q lies in the
+  // ancestor's region, so only the ancestor's cut separates q from that child).
   void sumsOfNearest(std::size_t k, std::vector<double>* sums) const {
-    sums->assign(order_.size(), 0.0);
-    std::vector<const Range*> block;
-    std::vector<double> near, fallback;
-    const double within = cell_m_ * cell_m_;
-    for (std::size_t begin = 0; begin < order_.size();) {
-      const Cell& c = cellAt(begin);
-      std::size_t end = begin;
-      while (end < order_.size() && sameCell(cellAt(end), c)) ++end;
-      block.clear();
-      for (std::int64_t dx = -1; dx <= 1; ++dx)
-        for (std::int64_t dy = -1; dy <= 1; ++dy)
-          for (std::int64_t dz = -1; dz <= 1; ++dz)
-            if (const Range* range = find(Cell{c[0] + dx, c[1] + dy, c[2] + dz})) block.push_back(range);
-      std::size_t candidates = 0;
-      for (const Range* range : block) candidates += range->count;
-      if (near.size() < candidates) near.resize(candidates);
-      for (std::size_t j = begin; j < end; ++j) {
-        const Eigen::Vector3d q = sorted_.col(static_cast<Eigen::Index>(j));
-        // every candidate is written, the count advances only for those within (no branch)
-        std::size_t kept = 0;
-        for (const Range* range : block)
-          for (std::size_t m = range->begin; m < range->begin + range->count; ++m) {
-            const double d = (sorted_.col(static_cast<Eigen::Index>(m)) - q).squaredNorm();
-            near[kept] = d;
-            kept += d <= within ? 1u : 0u;
+    sums->assign(ids_.size(), 0.0);
+    std::vector<double> heap(k);
+    for (std::uint32_t leaf = 0; leaf < nodes_.size(); ++leaf) {
+      if (nodes_[leaf].axis >= 0) continue;
+      for (std::uint32_t j = nodes_[leaf].begin; j < nodes_[leaf].end; ++j) {
+        std::fill(heap.begin(), heap.end(), std::numeric_limits<double>::infinity());
+        const Eigen::Map<const Eigen::Vector3d> q = point(j);
+        double offsets[3] = {0.0, 0.0, 0.0};
+        search(leaf, q, 0.0, offsets, &heap);
+        for (std::uint32_t child = leaf; child != 0;) {
+          const std::uint32_t parent = nodes_[child].parent;
+          const Node& node = nodes_[parent];
+          const bool from_left = node.left == child;
+          const double gap = std::max(0.0, from_left ? node.right_min - q[node.axis] : q[node.axis] - node.left_max);
+          if (gap * gap * (1 - 1e-12) < heap.front()) {
+            offsets[0] = offsets[1] = offsets[2] = 0.0;
+            offsets[node.axis] = gap * gap;
+            search(from_left ? node.right : node.left, q, gap * gap, offsets, &heap);
           }
-        const double* nearest = near.data();
-        if (kept >= k) {
-          std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k - 1),
-                           near.begin() + static_cast<std::ptrdiff_t>(kept));
-        } else {
-          search(order_[j], k, &fallback);
-          nearest = fallback.data();
+          child = parent;
         }
         double sum = 0.0;
-        for (std::size_t m = 0; m < k; ++m) sum += std::sqrt(nearest[m]);
-        (*sums)[static_cast<std::size_t>(order_[j])] = sum;
+        for (const double d : heap) sum += std::sqrt(d);
+        (*sums)[ids_[j]] = sum;
       }
-      begin = end;
     }
   }
 
  private:
-  struct Range {
-    Cell cell{0, 0, 0};
-    std::size_t begin = 0, count = 0;  // count 0: an empty slot
+  static constexpr std::size_t kLeaf = 12;
+
+  Eigen::Map<const Eigen::Vector3d> point(std::size_t j) const { return Eigen::Map<const Eigen::Vector3d>(&xyz_[3 * j]); }
+
+  struct Entry {
+    double p[3];
+    std::uint32_t id;
+  };
+  struct Node {
+    int axis = -1;  // -1: a leaf of points [begin, end) in tree order
+    // along the axis, the left child's points are at most left_max, the right child's at least
+    // right_min (left_max <= right_min)
+    double left_max = 0.0, right_min = 0.0;
+    std::uint32_t left = 0, right = 0, parent = 0;
+    std::uint32_t begin = 0, end = 0;
   };
 
-  Cell cellOf(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d c = (p / cell_m_).array().floor();
-    return {static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()), static_cast<std::int64_t>(c.z())};
+  // node of entries [begin, end); returns its index
+  std::uint32_t build(std::vector<Entry>* entries, std::size_t begin, std::size_t end) {
+    const auto index = static_cast<std::uint32_t>(nodes_.size());
+    nodes_.emplace_back();
+    if (end - begin <= kLeaf) {
+      nodes_[index].begin = static_cast<std::uint32_t>(begin);
+      nodes_[index].end = static_cast<std::uint32_t>(end);
+      return index;
+    }
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) lo[a] = hi[a] = (*entries)[begin].p[a];
+    for (std::size_t i = begin + 1; i < end; ++i)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], (*entries)[i].p[a]);
+        hi[a] = std::max(hi[a], (*entries)[i].p[a]);
+      }
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+    // left: coordinates <= split, right: >= split (ties may go either way)
+    const std::size_t mid = begin + (end - begin) / 2;
+    std::nth_element(entries->begin() + static_cast<std::ptrdiff_t>(begin),
+                     entries->begin() + static_cast<std::ptrdiff_t>(mid),
+                     entries->begin() + static_cast<std::ptrdiff_t>(end),
+                     [axis](const Entry& a, const Entry& b) { return a.p[axis] < b.p[axis]; });
+    const double right_min = (*entries)[mid].p[axis];
+    double left_max = (*entries)[begin].p[axis];
+    for (std::size_t i = begin + 1; i < mid; ++i) left_max = std::max(left_max, (*entries)[i].p[axis]);
+    const std::uint32_t left = build(entries, begin, mid);
+    const std::uint32_t right = build(entries, mid, end);
+    nodes_[left].parent = nodes_[right].parent = index;
+    Node& node = nodes_[index];
+    node.axis = axis;
+    node.left_max = left_max;
+    node.right_min = right_min;
+    node.left = left;
+    node.right = right;
+    return index;
   }
-  // the cell of the k-th point in cell order
-  const Cell& cellAt(std::size_t k) const { return cells_[static_cast<std::size_t>(order_[k])]; }
-  // where point i sits in cell order
-  Eigen::Index position(Eigen::Index i) const {
-    const Range* range = find(cells_[static_cast<std::size_t>(i)]);
-    std::size_t j = range->begin;
-    while (order_[j] != i) ++j;
-    return static_cast<Eigen::Index>(j);
+
+  // *heap: a max-heap of the k smallest squared distances so far (+inf: none yet). `bound` is
+  // the squared distance from q to the node's region as the cuts above bound it: the sum of the
+  // squared per-axis offsets[].
+  void search(std::uint32_t index, const Eigen::Map<const Eigen::Vector3d>& q, double bound, double* offsets,
+              std::vector<double>* heap) const {
+    const Node& node = nodes_[index];
+    if (node.axis < 0) {
+      double* h = heap->data();
+      const std::size_t k = heap->size();
+      double worst = h[0];
+      for (std::uint32_t j = node.begin; j < node.end; ++j) {
+        const double d = (point(j) - q).squaredNorm();
+        if (d < worst) worst = replaceTop(h, k, d);
+      }
+      return;
+    }
+    // the nearer child first; the other lies at least `gap` away along the axis
+    const double to_left = q[node.axis] - node.left_max, to_right = node.right_min - q[node.axis];
+    const bool left_first = to_left < to_right;
+    search(left_first ? node.left : node.right, q, bound, offsets, heap);
+    const double gap = std::max(0.0, left_first ? to_right : to_left);
+    const double cut = gap * gap;
+    // A region no nearer than the k-th distance cannot change the k smallest distances (a point
+    // there at most ties). The bound is shrunk by a relative 1e-12 so that its rounding (it is
+    // summed differently from a point's distance) cannot skip a point that is nearer by an ulp;
+    // and the comparison is strict, so that duplicates (all at distance 0) end the search.
+    const double far_bound = bound - offsets[node.axis] + cut;
+    if (far_bound * (1 - 1e-12) < heap->front()) {
+      const double saved = offsets[node.axis];
+      offsets[node.axis] = cut;
+      search(left_first ? node.right : node.left, q, far_bound, offsets, heap);
+      offsets[node.axis] = saved;
+    }
   }
-  const Range* find(const Cell& c) const {
-    for (std::size_t slot = hashCell(c) & (capacity_ - 1);; slot = (slot + 1) & (capacity_ - 1)) {
-      const Range& r = table_[slot];
-      if (r.count == 0) return nullptr;
-      if (sameCell(r.cell, c)) return &r;
+
+  // the largest entry of the max-heap h[0, n) replaced by d, sifted down; returns the new largest
+  static double replaceTop(double* h, std::size_t n, double d) {
+    std::size_t i = 0;
+    for (;;) {
+      const std::size_t l = 2 * i + 1;
+      if (l >= n) break;
+      const std::size_t c = l + 1 < n && h[l + 1] > h[l] ? l + 1 : l;
+      if (!(h[c] > d)) break;
+      h[i] = h[c];
+      i = c;
+    }
+    h[i] = d;
+    return h[0];
+  }
+
+  std::vector<Node> nodes_;
+  std::vector<double> xyz_;          // the points in tree order
+  std::vector<std::uint32_t> ids_;   // their columns in the input
+  std::vector<std::uint32_t> positions_;  // and back: each input column's place in tree order
+};
+
+// Exact k nearest neighbours of dense clouds on a uniform grid of cells of `cell_m`: every point
+// within one cell width of a query lies in the 27 cells around the query's cell, so when k of
+// them are that close they are its k nearest. Voxel centroids on a surface are several per cell of
+// 2.5 voxels, so nearly every query ends there, and the 27 cells around a cell are looked up once
+// for all its points. A query with fewer than k points that close (a sparse part of the cloud,
+// an isolated point) is answered by `fallback` (the k-d tree): walking shells of cells outwards
+// instead, as this grid once did, visited every empty cell out to an isolated point's neighbours.
+// The points are sorted by cell (a stable radix sort of the packed cell coordinates).
+class GridKnn {
+ public:
+  GridKnn(const Eigen::Matrix3Xd& points, double cell_m) : cell_m_(cell_m) {
+    const std::size_t n = static_cast<std::size_t>(points.cols());
+    const auto cellOf = [&](std::size_t i) {
+      const Eigen::Vector3d c = (points.col(static_cast<Eigen::Index>(i)) / cell_m).array().floor();
+      return Cell{static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()), static_cast<std::int64_t>(c.z())};
+    };
+    if (n == 0) return;
+    lo_ = cellOf(0);
+    Cell hi = lo_;
+    for (std::size_t i = 1; i < n; ++i) {
+      const Cell c = cellOf(i);
+      for (std::size_t a = 0; a < 3; ++a) {
+        lo_[a] = std::min(lo_[a], c[a]);
+        hi[a] = std::max(hi[a], c[a]);
+      }
+    }
+    for (std::size_t a = 0; a < 3; ++a) {
+      span_[a] = static_cast<std::uint64_t>(hi[a]) - static_cast<std::uint64_t>(lo_[a]);
+      bits_[a] = bitWidth(span_[a]);
+    }
+    if (bits_[0] + bits_[1] + bits_[2] > 64) return;  // not ok(): a cloud of thousands of kilometres
+    std::vector<std::uint64_t> keys(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Cell c = cellOf(i);
+      keys[i] = pack(static_cast<std::uint64_t>(c[0]) - static_cast<std::uint64_t>(lo_[0]),
+                     static_cast<std::uint64_t>(c[1]) - static_cast<std::uint64_t>(lo_[1]),
+                     static_cast<std::uint64_t>(c[2]) - static_cast<std::uint64_t>(lo_[2]));
+    }
+    order_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order_[i] = static_cast<std::uint32_t>(i);
+    radixSortByKey(&keys, &order_, bits_[0] + bits_[1] + bits_[2]);
+    sorted_.resize(3, static_cast<Eigen::Index>(n));
+    for (std::size_t j = 0; j < n; ++j) sorted_.col(static_cast<Eigen::Index>(j)) = points.col(order_[j]);
+    for (std::size_t j = 0; j < n;) {
+      std::size_t end = j;
+      while (end < n && keys[end] == keys[j]) ++end;
+      runs_.push_back(Run{keys[j], static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(end - j)});
+      j = end;
+    }
+    // the table: one slot per occupied cell, at most half full
+    capacity_ = 16;
+    while (capacity_ < 2 * runs_.size()) capacity_ *= 2;
+    table_.assign(capacity_, kEmpty);
+    for (std::uint32_t r = 0; r < runs_.size(); ++r) {
+      std::size_t slot = hash(runs_[r].key);
+      while (table_[slot] != kEmpty) slot = (slot + 1) & (capacity_ - 1);
+      table_[slot] = r;
+    }
+    ok_ = true;
+  }
+
+  // false when the cells' coordinates do not fit in 64 bits
+  bool ok() const { return ok_; }
+  double pointsPerCell() const { return runs_.empty() ? 0.0 : static_cast<double>(order_.size()) / static_cast<double>(runs_.size()); }
+
+  // For every point, the sum of the square roots of the k smallest squared distances from it
+  // (itself included), into (*sums)[point]; fallback(i) gives it for input point i when fewer
+  // than k points are within one cell width.
+  template <typename Fallback>
+  void sumsOfNearest(std::size_t k, const Fallback& fallback, std::vector<double>* sums) const {
+    sums->assign(order_.size(), 0.0);
+    std::vector<const Run*> block;
+    std::vector<double> near;
+    const double within = cell_m_ * cell_m_;
+    for (const Run& run : runs_) {
+      const std::uint64_t c[3] = {shiftRight(run.key, bits_[1] + bits_[2]), shiftRight(run.key, bits_[2]) & lowBits(bits_[1]),
+                                  run.key & lowBits(bits_[2])};
+      block.clear();
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const int d[3] = {dx, dy, dz};
+            std::uint64_t at[3];
+            bool inside = true;
+            for (int a = 0; a < 3; ++a) {
+              at[a] = c[a] + static_cast<std::uint64_t>(static_cast<std::int64_t>(d[a]));
+              inside = inside && !(d[a] < 0 && c[a] == 0) && at[a] <= span_[a];
+            }
+            if (!inside) continue;
+            if (const Run* other = find(pack(at[0], at[1], at[2]))) block.push_back(other);
+          }
+      std::size_t candidates = 0;
+      for (const Run* other : block) candidates += other->count;
+      if (near.size() < candidates) near.resize(candidates);
+      for (std::uint32_t j = run.begin; j < run.begin + run.count; ++j) {
+        const Eigen::Vector3d q = sorted_.col(static_cast<Eigen::Index>(j));
+        // every candidate is written, the count advances only for those within (no branch)
+        std::size_t kept = 0;
+        for (const Run* other : block)
+          for (std::uint32_t m = other->begin; m < other->begin + other->count; ++m) {
+            const double d = (sorted_.col(static_cast<Eigen::Index>(m)) - q).squaredNorm();
+            near[kept] = d;
+            kept += d <= within ? 1u : 0u;
+          }
+        double sum = 0.0;
+        if (kept >= k) {
+          std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k - 1),
+                           near.begin() + static_cast<std::ptrdiff_t>(kept));
+          for (std::size_t m = 0; m < k; ++m) sum += std::sqrt(near[m]);
+        } else {
+          sum = fallback(order_[j]);
+        }
+        (*sums)[order_[j]] = sum;
+      }
+    }
+  }
+
+ private:
+  struct Run {
+    std::uint64_t key;             // the cell, packed
+    std::uint32_t begin, count;    // its points in cell order
+  };
+  static constexpr std::uint32_t kEmpty = 0xffffffffu;
+
+  std::uint64_t pack(std::uint64_t x, std::uint64_t y, std::uint64_t z) const {
+    return shiftLeft(shiftLeft(x, bits_[1]) | y, bits_[2]) | z;
+  }
+  std::size_t hash(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & (capacity_ - 1);
+  }
+  const Run* find(std::uint64_t key) const {
+    for (std::size_t slot = hash(key);; slot = (slot + 1) & (capacity_ - 1)) {
+      const std::uint32_t r = table_[slot];
+      if (r == kEmpty) return nullptr;
+      if (runs_[r].key == key) return &runs_[r];
     }
   }
 
   double cell_m_;
-  std::vector<Cell> cells_;
-  std::vector<Eigen::Index> order_;
-  Eigen::Matrix3Xd sorted_;  // the points in cell order
-  std::vector<Range> table_;
+  bool ok_ = false;
+  Cell lo_{0, 0, 0};
+  std::uint64_t span_[3] = {0, 0, 0};
+  int bits_[3] = {0, 0, 0};
+  std::vector<std::uint32_t> order_;  // input columns in cell order
+  Eigen::Matrix3Xd sorted_;           // the points in cell order
+  std::vector<Run> runs_;             // the occupied cells, in key order
+  std::vector<std::uint32_t> table_;  // open addressing: run numbers
   std::size_t capacity_ = 0;
-  Cell lo_{0, 0, 0}, hi_{0, 0, 0};
 };
 
+// the grid serves clouds with at least this many points per occupied cell on average (the
+// bundled scenes' objects: 5.6 to 7, of which 97 % end in the grid); sparser ones, whose queries
+// mostly would not, use the k-d tree alone
+constexpr double kDenseCell = 4.0;
+
 // Statistical outlier removal with PCL's definition (pcl::StatisticalOutlierRemoval, which this
-// replaces): a point's score is the mean distance to its k nearest neighbours, itself excluded;
+// implements without PCL): a point's score is the mean distance to its k nearest neighbours, itself excluded;
 // points scoring above mean + stddev_mul * (sample standard deviation) of all scores are outliers.
 // Scores are kept in float as PCL does; distances come from double coordinates (PCL's were float),
 // which can only move a point whose score ties the threshold to the last bit.
 std::vector<char> statisticalInliers(const Eigen::Matrix3Xd& points, int k, double stddev_mul, double cell_m) {
   const Eigen::Index n = points.cols();
-  if (!(cell_m > 0)) {
-    // no voxel size to go by: cells holding a few points each on average over the bounding box
-    const Eigen::Vector3d extent = points.rowwise().maxCoeff() - points.rowwise().minCoeff();
-    cell_m = std::cbrt(std::max(extent.prod(), 1e-18) / static_cast<double>(n)) * 2.5;
-    cell_m = std::max({cell_m, extent.maxCoeff() / 1e6, 1e-9});
-  }
-  const GridKnn grid(points, cell_m);
   // the k + 1 nearest include the point itself at distance 0: their sum is PCL's sum over the
   // k neighbours (PCL adds in ascending order; this differs only in rounding)
+  const std::size_t k1 = static_cast<std::size_t>(k) + 1;
   std::vector<double> sums;
-  grid.sumsOfNearest(static_cast<std::size_t>(k) + 1, &sums);
+  // a grid of cells of 2.5 voxels for a cloud dense enough that most queries end in its first
+  // shell (the centroids of a surface: several per cell), else the tree alone
+  std::optional<GridKnn> grid;
+  if (cell_m > 0) grid.emplace(points, cell_m);
+  if (grid && grid->ok() && grid->pointsPerCell() >= kDenseCell) {
+    std::optional<KdTree> tree;  // built when a first query needs it
+    std::vector<double> heap(k1);
+    grid->sumsOfNearest(
+        k1,
+        [&](std::size_t i) {
+          if (!tree) tree.emplace(points);
+          return tree->sumOfNearest(i, &heap);
+        },
+        &sums);
+  } else {
+    KdTree(points).sumsOfNearest(k1, &sums);
+  }
   std::vector<float> scores(static_cast<std::size_t>(n));
   double sum = 0.0, sq_sum = 0.0;
   for (std::size_t i = 0; i < scores.size(); ++i) {
@@ -232,88 +468,80 @@ void cleanCloud(ObjectCloud* cloud, const PipelineOptions& options) {
   // voxel grid: one centroid per occupied voxel, the voxels in lexicographic order of their
   // integer coordinates; voxel_of[i] remembers which centroid stands for raw point i, so the
   // outlier decision on centroids carries back to the raw points (which the box must contain,
-  // not only the centroids). Points are hashed into voxels (one pass), and only the occupied
-  // voxels are sorted, not the points.
-  std::vector<Eigen::Index> voxel_of(static_cast<std::size_t>(n));
+  // not only the centroids). The points are sorted by voxel (a stable radix sort of the voxel
+  // coordinates packed into one key, relative to the cloud's lowest voxel), so each voxel's
+  // points are one run, in the order of the raw points, which is the order they are summed in.
+  // (A hash map of voxels, which this replaced, missed the cache on every point of a sparse
+  // cloud spread over metres: a table of a million voxels.) Points are numbered in 32 bits: a
+  // cloud holds fewer than 4 billion.
+  std::vector<std::uint32_t> voxel_of(static_cast<std::size_t>(n));
   Eigen::Matrix3Xd centroids;
   if (options.voxel_m > 0) {
-    std::vector<Cell> keys(static_cast<std::size_t>(n));
-    for (Eigen::Index i = 0; i < n; ++i) {
+    const auto cellOf = [&](Eigen::Index i) {
       const Eigen::Vector3d c = (raw.col(i) / options.voxel_m).array().floor();
-      keys[static_cast<std::size_t>(i)] = {static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()),
-                                           static_cast<std::int64_t>(c.z())};
-    }
-    // Open addressing, at most half full; a slot holds its voxel's key and number (-1: empty).
-    // The table starts small and doubles as voxels appear: there are several points per voxel, so
-    // a table sized by the points was mostly empty memory, cleared and then missed in cache.
-    // Neighbouring points (pixels along a row) mostly share a voxel: the previous point's voxel is
-    // tried before the table.
-    struct Slot {
-      Cell key;
-      std::int64_t voxel;
+      return Cell{static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()), static_cast<std::int64_t>(c.z())};
     };
-    std::size_t capacity = 1024;
-    std::vector<Slot> table(capacity, Slot{Cell{0, 0, 0}, -1});
-    std::vector<Eigen::Index> first_points;  // one per voxel, in order of first appearance
-    const auto insert = [&](const Cell& k, std::int64_t voxel) {
-      std::size_t slot = hashCell(k) & (capacity - 1);
-      while (table[slot].voxel >= 0) slot = (slot + 1) & (capacity - 1);
-      table[slot] = Slot{k, voxel};
-    };
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Cell& k = keys[static_cast<std::size_t>(i)];
-      if (i > 0 && sameCell(k, keys[static_cast<std::size_t>(i - 1)])) {
-        voxel_of[static_cast<std::size_t>(i)] = voxel_of[static_cast<std::size_t>(i - 1)];
-        continue;
-      }
-      std::size_t slot = hashCell(k) & (capacity - 1);
-      while (table[slot].voxel >= 0 && !sameCell(table[slot].key, k)) slot = (slot + 1) & (capacity - 1);
-      if (table[slot].voxel < 0) {
-        table[slot] = Slot{k, static_cast<std::int64_t>(first_points.size())};
-        first_points.push_back(i);
-        if (2 * first_points.size() > capacity) {
-          capacity *= 2;
-          table.assign(capacity, Slot{Cell{0, 0, 0}, -1});
-          for (std::size_t v = 0; v < first_points.size(); ++v)
-            insert(keys[static_cast<std::size_t>(first_points[v])], static_cast<std::int64_t>(v));
-        }
-        voxel_of[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(first_points.size() - 1);
-      } else {
-        voxel_of[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(table[slot].voxel);
+    Cell lo = cellOf(0), hi = lo;
+    for (Eigen::Index i = 1; i < n; ++i) {
+      const Cell c = cellOf(i);
+      for (std::size_t a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], c[a]);
+        hi[a] = std::max(hi[a], c[a]);
       }
     }
-    // voxels in lexicographic key order (deterministic, independent of the point order); the
-    // keys are sorted beside their voxel numbers, not through an index into the points
-    const std::size_t voxels = first_points.size();
-    std::vector<Slot> order(voxels);
-    for (std::size_t v = 0; v < voxels; ++v)
-      order[v] = Slot{keys[static_cast<std::size_t>(first_points[v])], static_cast<std::int64_t>(v)};
-    std::sort(order.begin(), order.end(), [](const Slot& a, const Slot& b) { return a.key < b.key; });
-    std::vector<Eigen::Index> rank(voxels);
-    for (std::size_t r = 0; r < voxels; ++r)
-      rank[static_cast<std::size_t>(order[r].voxel)] = static_cast<Eigen::Index>(r);
-    // sums in the order of the raw points, as before
+    int bits[3];
+    for (std::size_t a = 0; a < 3; ++a)
+      bits[a] = bitWidth(static_cast<std::uint64_t>(hi[a]) - static_cast<std::uint64_t>(lo[a]));
+    std::vector<std::uint32_t> order(static_cast<std::size_t>(n));
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+    std::size_t voxels = 0;
+    if (bits[0] + bits[1] + bits[2] <= 64) {
+      std::vector<std::uint64_t> keys(static_cast<std::size_t>(n));
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const Cell c = cellOf(i);
+        std::uint64_t key = static_cast<std::uint64_t>(c[0]) - static_cast<std::uint64_t>(lo[0]);
+        key = shiftLeft(key, bits[1]) | (static_cast<std::uint64_t>(c[1]) - static_cast<std::uint64_t>(lo[1]));
+        key = shiftLeft(key, bits[2]) | (static_cast<std::uint64_t>(c[2]) - static_cast<std::uint64_t>(lo[2]));
+        keys[static_cast<std::size_t>(i)] = key;
+      }
+      radixSortByKey(&keys, &order, bits[0] + bits[1] + bits[2]);
+      for (std::size_t j = 0; j < order.size(); ++j) {
+        voxels += j > 0 && keys[j] != keys[j - 1] ? 1u : 0u;
+        voxel_of[order[j]] = static_cast<std::uint32_t>(voxels);
+      }
+    } else {
+      // a cloud spanning more than 2^64 voxels (thousands of kilometres at millimetres): the
+      // voxel coordinates compared as they are
+      std::vector<Cell> cells(static_cast<std::size_t>(n));
+      for (Eigen::Index i = 0; i < n; ++i) cells[static_cast<std::size_t>(i)] = cellOf(i);
+      std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return cells[a] < cells[b]; });
+      for (std::size_t j = 0; j < order.size(); ++j) {
+        voxels += j > 0 && !sameCell(cells[order[j]], cells[order[j - 1]]) ? 1u : 0u;
+        voxel_of[order[j]] = static_cast<std::uint32_t>(voxels);
+      }
+    }
+    ++voxels;
+    // sums in the order of the raw points
     Eigen::Matrix3Xd sums = Eigen::Matrix3Xd::Zero(3, static_cast<Eigen::Index>(voxels));
     std::vector<int> counts(voxels, 0);
     for (Eigen::Index i = 0; i < n; ++i) {
-      Eigen::Index& v = voxel_of[static_cast<std::size_t>(i)];
-      v = rank[static_cast<std::size_t>(v)];
+      const std::uint32_t v = voxel_of[static_cast<std::size_t>(i)];
       sums.col(v) += raw.col(i);
-      ++counts[static_cast<std::size_t>(v)];
+      ++counts[v];
     }
     centroids.resize(3, static_cast<Eigen::Index>(voxels));
     for (std::size_t v = 0; v < voxels; ++v)
       centroids.col(static_cast<Eigen::Index>(v)) = sums.col(static_cast<Eigen::Index>(v)) / counts[v];
   } else {
     centroids = raw;
-    for (Eigen::Index i = 0; i < n; ++i) voxel_of[static_cast<std::size_t>(i)] = i;
+    for (Eigen::Index i = 0; i < n; ++i) voxel_of[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(i);
   }
 
   // statistical outlier removal on the centroids
   std::vector<char> keep(static_cast<std::size_t>(centroids.cols()), 1);
   if (options.outlier_neighbours > 0 && centroids.cols() > options.outlier_neighbours) {
-    const double cell_m = options.voxel_m > 0 ? 2.5 * options.voxel_m : 0.0;
-    keep = statisticalInliers(centroids, options.outlier_neighbours, options.outlier_stddev, cell_m);
+    keep = statisticalInliers(centroids, options.outlier_neighbours, options.outlier_stddev,
+                              options.voxel_m > 0 ? 2.5 * options.voxel_m : 0.0);
   }
 
   Eigen::Index kept_centroids = 0;

@@ -27,6 +27,7 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -487,15 +488,37 @@ struct Candidate {
   double value;
 };
 
+// The search evaluates the volume over its support thousands of times: the hull's vertices, a
+// few hundred for a fused object (325 at most in the bundled scenes). A smooth convex surface
+// without noise makes nearly every point a vertex (20 us per point for a sampled sphere), and a
+// hull that failed leaves every point; past kMaxSupport, an even subsample of them steers the
+// search. It only chooses the rotation: the box is still measured over every point
+// (assembleBox), so containment holds, and the volume can only grow by the subsample's gaps. The
+// subsample is taken in lexicographic order of the coordinates, so that it does not depend on the
+// order of the input points.
+constexpr std::size_t kMaxSupport = 4096;
+
 // Minimum-volume rotation for a solid point set (centred) given its hull.
 Matrix3d minVolumeRotation(const Matrix3Xd& centred, const Hull3& hull, const Matrix3d& R_pca, double t) {
-  Matrix3Xd support;
+  std::vector<Eigen::Index> chosen;
   if (hull.complete) {
-    support.resize(3, static_cast<Eigen::Index>(hull.vertices.size()));
-    for (std::size_t i = 0; i < hull.vertices.size(); ++i) support.col(static_cast<Eigen::Index>(i)) = centred.col(hull.vertices[i]);
+    chosen.assign(hull.vertices.begin(), hull.vertices.end());
   } else {
-    support = centred;  // no hull: slower, same answer
+    chosen.resize(static_cast<std::size_t>(centred.cols()));  // no hull: every point
+    for (std::size_t i = 0; i < chosen.size(); ++i) chosen[i] = static_cast<Eigen::Index>(i);
   }
+  if (chosen.size() > kMaxSupport) {
+    std::sort(chosen.begin(), chosen.end(), [&](Eigen::Index a, Eigen::Index b) {
+      return std::make_tuple(centred(0, a), centred(1, a), centred(2, a), a) <
+             std::make_tuple(centred(0, b), centred(1, b), centred(2, b), b);
+    });
+    const std::size_t stride = (chosen.size() + kMaxSupport - 1) / kMaxSupport;
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < chosen.size(); i += stride) chosen[kept++] = chosen[i];
+    chosen.resize(kept);
+  }
+  Matrix3Xd support(3, static_cast<Eigen::Index>(chosen.size()));
+  for (std::size_t j = 0; j < chosen.size(); ++j) support.col(static_cast<Eigen::Index>(j)) = centred.col(chosen[j]);
   VolumeObjective objective(support, t);
   std::vector<Candidate> candidates;
   auto add = [&](const Matrix3d& R) { candidates.push_back({R, objective(R)}); };

@@ -33,3 +33,22 @@ else()
   message(STATUS "scene_benchmark: Open3D not found (apt-get install libopen3d-dev), "
                  "building it without the Open3D comparison")
 endif()
+
+# the inputs that once made the pipeline slow (issue #10), per stage against the default scene,
+# and the cleaning and plane stages beside PCL's VoxelGrid + StatisticalOutlierRemoval and
+# SACSegmentation: PCL is linked into this executable only (the library implements PCL's
+# definitions itself; perception/README.md#pcl-the-reference-not-a-dependency).
+# Debian's PCL config pulls in VTK, which needs MPI's C component found first.
+add_executable(slow_input_benchmark slow_input_benchmark.cpp)
+target_link_libraries(slow_input_benchmark PRIVATE tangent::perception benchmark::benchmark tangent_warnings)
+target_compile_definitions(slow_input_benchmark PRIVATE TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(MPI COMPONENTS C QUIET)
+find_package(PCL 1.10 QUIET COMPONENTS common kdtree search filters sample_consensus segmentation)
+if(PCL_FOUND)
+  target_include_directories(slow_input_benchmark SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(slow_input_benchmark PRIVATE TANGENT_BENCH_PCL ${PCL_DEFINITIONS})
+  target_link_libraries(slow_input_benchmark PRIVATE ${PCL_LIBRARIES})
+else()
+  message(STATUS "slow_input_benchmark: PCL not found (apt-get install libpcl-dev), "
+                 "building it without the PCL comparison")
+endif()

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../common/look_at.hpp"
 #include "tangent/perception/multiview.hpp"
 
 namespace tangent::perception {
@@ -21,21 +22,9 @@ struct Block {
   Material material = Material::kOpaque;
 };
 
-// A camera at `eye` looking at `target`, z up.
-SceneCamera lookAt(const std::string& name, const Eigen::Vector3d& eye, const Eigen::Vector3d& target, int width = 400,
-                   int height = 300, double f = 440) {
-  SceneCamera c;
-  c.model.name = name;
-  c.model.width = width;
-  c.model.height = height;
-  c.model.K << f, 0, width / 2.0 - 0.5, 0, f, height / 2.0 - 0.5, 0, 0, 1;
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  c.model.T_base_camera = Eigen::Isometry3d::Identity();
-  c.model.T_base_camera.linear() << x, y, z;
-  c.model.T_base_camera.translation() = eye;
-  return c;
+// a 400x300 view (f = 440) at `eye` looking at `target`, z up
+SceneCamera lookAt(const std::string& name, const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  return testing::lookAt(name, eye, target, 400, 300, 440);
 }
 
 // ray-box slab test: the entry distance, or infinity

@@ -275,6 +275,25 @@ TEST(OrientedBox, RecoversAnExactBox) {
   }
 }
 
+// Every point of a sampled ellipsoid is a hull vertex (a smooth convex surface without noise):
+// past 4096 of them the search is steered by an even subsample of the vertices, and the box is
+// still measured over every point. The minimum box of an ellipsoid is the one along its axes,
+// volume 8abc (the affine image of the cube around a ball).
+TEST(OrientedBox, ManyHullVerticesStillGiveTheMinimumBox) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const Matrix3d R = randomRotation(rng);
+  const Vector3d half(0.3, 0.2, 0.1), center(0.4, -0.2, 0.6);
+  Matrix3Xd P(3, 20000);
+  for (Eigen::Index i = 0; i < P.cols(); ++i)
+    P.col(i) = center + R * Vector3d(g(rng), g(rng), g(rng)).normalized().cwiseProduct(half);
+  const OrientedBox box = fit(P);
+  expectProperBox(box, P, BoxFitOptions{}.min_thickness_m, "ellipsoid");
+  EXPECT_LE(box.volume(), 8 * half.prod() * 1.005);
+  for (int a = 0; a < 3; ++a)  // along the ellipsoid's axes
+    EXPECT_GT((box.R_base_box.transpose() * R.col(a)).cwiseAbs().maxCoeff(), std::cos(2.0 * M_PI / 180)) << a;
+}
+
 TEST(OrientedBox, NeverLargerThanPcaBox) {
   std::mt19937 rng(11);
   BoxFitOptions options;
