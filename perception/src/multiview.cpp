@@ -2,17 +2,20 @@
 
 #include "tangent/core/parallel_for.hpp"
 
+#include "detail/clusters.hpp"
+#include "detail/radix_sort.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numeric>
-#include <unordered_map>
 
 namespace tangent::perception {
 namespace {
@@ -237,57 +240,91 @@ bool besideOtherObject(const InstanceMask& m, std::uint32_t id, const MaskBounds
     }
   return false;
 }
-// Connected components of points: cells of `cell_m`, 26-connected. Per point, a label (the
-// component's smallest cell index), linear in the points (a hash of occupied cells and union-find).
+
+}  // namespace
+
+namespace internal {
+
 std::vector<std::uint32_t> clusterLabels(const Eigen::Ref<const Eigen::Matrix3Xd>& pts, double cell_m) {
+  using internal::bitWidth;
   const Eigen::Index n = pts.cols();
   if (n == 0) return {};
   const double inv = 1.0 / cell_m;
-  // cells: 21 bits per axis around the cloud's minimum (2 cm cells span 40 km)
+  // cell coordinates from 1 (so that x - 1 is a valid coordinate) around the cloud's minimum,
+  // clamped before the conversion to integers: at most 2^20 cells per axis (20 km of 2 cm cells),
+  // past which points share the last cell
+  constexpr double kMaxCell = static_cast<double>(1 << 20);
   const Eigen::Vector3d lo = pts.rowwise().minCoeff();
-  const auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
-    return static_cast<std::uint64_t>(x) | (static_cast<std::uint64_t>(y) << 21) | (static_cast<std::uint64_t>(z) << 42);
-  };
-  std::unordered_map<std::uint64_t, std::uint32_t> cell_of;
-  cell_of.reserve(static_cast<std::size_t>(n) / 4 + 16);
-  std::vector<std::uint32_t> point_cell(static_cast<std::size_t>(n));
-  std::vector<std::array<std::int64_t, 3>> cells;
+  std::array<std::uint64_t, 3> span{0, 0, 0};
+  std::vector<std::array<std::uint32_t, 3>> cell(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) {
-    // clamped before the conversion: a cell index past 2^21 (40 km of 2 cm cells) shares the last cell
-    const Eigen::Vector3d c = ((pts.col(i) - lo) * inv).array().floor().min(static_cast<double>((1 << 21) - 2));
-    const std::array<std::int64_t, 3> xyz{static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()),
-                                          static_cast<std::int64_t>(c.z())};
-    auto [it, fresh] = cell_of.try_emplace(key(xyz[0], xyz[1], xyz[2]), static_cast<std::uint32_t>(cells.size()));
-    if (fresh) cells.push_back(xyz);
-    point_cell[static_cast<std::size_t>(i)] = it->second;
+    const Eigen::Vector3d c = ((pts.col(i) - lo) * inv).array().floor().max(0.0).min(kMaxCell) + 1.0;
+    auto& xyz = cell[static_cast<std::size_t>(i)];
+    for (int a = 0; a < 3; ++a) {
+      xyz[static_cast<std::size_t>(a)] = static_cast<std::uint32_t>(c[a]);
+      span[static_cast<std::size_t>(a)] = std::max<std::uint64_t>(span[static_cast<std::size_t>(a)], xyz[static_cast<std::size_t>(a)]);
+    }
   }
-  // union-find over 26-connected occupied cells
+  // room for coordinate + 1 on every axis: at most 21 bits each
+  const int by = bitWidth(span[1] + 1), bz = bitWidth(span[2] + 1);
+  const int bits = bitWidth(span[0] + 1) + by + bz;
+  const auto key = [&](std::uint64_t x, std::uint64_t y, std::uint64_t z) { return (((x << by) | y) << bz) | z; };
+  std::vector<std::uint64_t> keys(static_cast<std::size_t>(n));
+  std::vector<std::uint32_t> order(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    keys[i] = key(cell[i][0], cell[i][1], cell[i][2]);
+    order[i] = static_cast<std::uint32_t>(i);
+  }
+  internal::radixSortByKey(&keys, &order, bits);
+  // the occupied cells, in key order; point_cell[point] = its cell's rank
+  std::vector<std::uint64_t> cells;
+  std::vector<std::uint32_t> point_cell(static_cast<std::size_t>(n));
+  for (std::size_t j = 0; j < keys.size(); ++j) {
+    if (j == 0 || keys[j] != keys[j - 1]) cells.push_back(keys[j]);
+    point_cell[order[j]] = static_cast<std::uint32_t>(cells.size() - 1);
+  }
   std::vector<std::uint32_t> parent(cells.size());
   std::iota(parent.begin(), parent.end(), 0u);
   const auto find = [&](std::uint32_t a) {
     while (parent[a] != a) a = parent[a] = parent[parent[a]];
     return a;
   };
-  for (std::uint32_t c = 0; c < cells.size(); ++c) {
-    const auto& xyz = cells[c];
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const std::int64_t x = xyz[0] + dx, y = xyz[1] + dy, z = xyz[2] + dz;
-          if (x < 0 || y < 0 || z < 0) continue;
-          const auto it = cell_of.find(key(x, y, z));
-          if (it == cell_of.end()) continue;
-          const std::uint32_t a = find(c), b = find(it->second);
-          if (a != b) parent[std::max(a, b)] = std::min(a, b);
-        }
+  // forward neighbours: (x, y, z + 1), and z - 1 .. z + 1 in columns (x, y + 1), (x + 1, y - 1),
+  // (x + 1, y), (x + 1, y + 1); the offsets are added to the key, which stays in range because
+  // coordinates are >= 1 and have a spare bit each
+  const std::uint64_t ox = std::uint64_t{1} << (by + bz), oy = std::uint64_t{1} << bz;
+  struct Column {
+    std::uint64_t first, last;  // key offsets of the column's lowest and highest neighbour
+    std::size_t cursor = 0;
+  };
+  std::array<Column, 5> columns{{{1, 1},
+                                 {oy - 1, oy + 1},
+                                 {ox - oy - 1, ox - oy + 1},
+                                 {ox - 1, ox + 1},
+                                 {ox + oy - 1, ox + oy + 1}}};
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    for (Column& col : columns) {
+      const std::uint64_t first = cells[c] + col.first, last = cells[c] + col.last;
+      while (col.cursor < cells.size() && cells[col.cursor] < first) ++col.cursor;
+      for (std::size_t k = col.cursor; k < cells.size() && cells[k] <= last; ++k) {
+        const std::uint32_t a = find(static_cast<std::uint32_t>(c)), b = find(static_cast<std::uint32_t>(k));
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  }
+  // components numbered densely, in the order of their lowest cell (each root is its lowest cell)
+  std::vector<std::uint32_t> component(cells.size());
+  std::uint32_t components = 0;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const std::uint32_t root = find(static_cast<std::uint32_t>(c));
+    component[c] = root == c ? components++ : component[root];
   }
   std::vector<std::uint32_t> label(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) label[static_cast<std::size_t>(i)] = find(point_cell[static_cast<std::size_t>(i)]);
+  for (std::size_t i = 0; i < label.size(); ++i) label[i] = component[point_cell[i]];
   return label;
 }
 
-}  // namespace
+}  // namespace internal
 
 const char* toString(ViewVerdict verdict) {
   switch (verdict) {
@@ -374,22 +411,31 @@ std::size_t keepNearestCluster(ObjectCloud* cloud, const calib::CameraModel& cam
   Eigen::Matrix3Xd& pts = cloud->points_base;
   const Eigen::Index n = pts.cols();
   if (n == 0 || !(options.cluster_cell_m > 0)) return 0;
-  const std::vector<std::uint32_t> label = clusterLabels(pts, options.cluster_cell_m);
-  // per cluster: its points' depths in the camera
-  std::map<std::uint32_t, std::vector<double>> depths;
-  const Eigen::Isometry3d T_camera_base = camera.T_base_camera.inverse();
-  for (Eigen::Index i = 0; i < n; ++i)
-    depths[label[static_cast<std::size_t>(i)]].push_back((T_camera_base * Eigen::Vector3d(pts.col(i))).z());
-  if (depths.size() <= 1) return 0;
+  const std::vector<std::uint32_t> label = internal::clusterLabels(pts, options.cluster_cell_m);
+  const std::size_t clusters = *std::max_element(label.begin(), label.end()) + std::size_t{1};
+  if (clusters <= 1) return 0;
+  // per cluster: its points' depths in the camera, grouped by a counting sort on the label
+  std::vector<std::size_t> start(clusters + 1, 0);
+  for (const std::uint32_t l : label) ++start[l + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<double> depth(static_cast<std::size_t>(n));
+  {
+    std::vector<std::size_t> at(start.begin(), start.end() - 1);
+    const Eigen::Isometry3d T_camera_base = camera.T_base_camera.inverse();
+    for (Eigen::Index i = 0; i < n; ++i)
+      depth[at[label[static_cast<std::size_t>(i)]]++] = (T_camera_base * Eigen::Vector3d(pts.col(i))).z();
+  }
   std::uint32_t best = 0, largest = 0;
   double best_depth = std::numeric_limits<double>::infinity();
   std::size_t largest_size = 0;
-  for (auto& [root, z] : depths) {
-    if (z.size() > largest_size) largest_size = z.size(), largest = root;
-    if (static_cast<double>(z.size()) < options.cluster_min_share * static_cast<double>(n)) continue;
-    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
-    const double median = z[z.size() / 2];
-    if (median < best_depth) best_depth = median, best = root;
+  for (std::uint32_t c = 0; c < clusters; ++c) {
+    const std::size_t size = start[c + 1] - start[c];
+    if (size > largest_size) largest_size = size, largest = c;
+    if (static_cast<double>(size) < options.cluster_min_share * static_cast<double>(n)) continue;
+    const auto first = depth.begin() + static_cast<std::ptrdiff_t>(start[c]);
+    const auto mid = first + static_cast<std::ptrdiff_t>(size / 2);
+    std::nth_element(first, mid, depth.begin() + static_cast<std::ptrdiff_t>(start[c + 1]));
+    if (*mid < best_depth) best_depth = *mid, best = c;
   }
   if (!std::isfinite(best_depth)) best = largest;
   std::vector<char> keep(static_cast<std::size_t>(n));
@@ -523,7 +569,16 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
   std::vector<Pixel> rays = std::move(border);
   rays.insert(rays.end(), interior.begin(), interior.end());
   const int hull_px = std::max(0, o.hull_mask_px);
-  std::vector<std::vector<Eigen::Vector3d>> kept(rays.size());
+  // per ray, its runs of consecutive samples inside the hull: only their ends are kept (a box
+  // around the ends holds every sample between them), which bounds the memory and the box fit
+  // by the rays, not by rays x samples
+  struct Run {
+    Eigen::Vector3d first, last;
+    std::size_t samples = 0;
+  };
+  std::vector<std::vector<Run>> kept(rays.size());
+  const bool other_views = std::any_of(views.begin(), views.end(),
+                                       [&](const View& view) { return view.camera_index != pv.camera_index; });
   parallelFor((rays.size() + 63) / 64, o.threads, [&](std::size_t chunk) {
     for (std::size_t r = chunk * 64; r < std::min(rays.size(), chunk * 64 + 64); ++r) {
       Eigen::Vector3d origin, dir;
@@ -564,6 +619,11 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
       if (!(t1 >= t0)) continue;
       const double dt = std::max(o.hull_step_m / dir.norm(), (t1 - t0) / kMaxSteps);
       const int steps = static_cast<int>(std::ceil((t1 - t0) / dt));
+      if (!other_views) {  // nothing else to test: the whole segment is inside
+        kept[r].push_back({origin + t0 * dir, origin + t1 * dir, static_cast<std::size_t>(steps) + 1});
+        continue;
+      }
+      bool open = false;
       for (int s = 0; s <= steps; ++s) {
         const double t = std::min(t1, t0 + s * dt);
         const Eigen::Vector3d p = origin + t * dir;
@@ -572,33 +632,63 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
           if (views[j].camera_index == pv.camera_index) continue;
           inside = verdict(ctx[j], id, p, hull_px, o, true) != ViewVerdict::kContradicted;
         }
-        if (inside) kept[r].push_back(p);
+        if (inside && !open) kept[r].push_back({p, p, 0});
+        if (inside) {
+          kept[r].back().last = p;
+          ++kept[r].back().samples;
+        }
+        open = inside;
       }
     }
   });
-  std::size_t total = 0;
-  for (const auto& k : kept) total += k.size();
-  if (total == 0)
+  // The object is one body: keep the largest connected part (by samples). Apart from it are
+  // pockets that no other view can clear, such as the inside of an object seen through a
+  // transparent one. Connectivity on points every cell_m at most along each run: consecutive
+  // ones are then in the same or adjacent cells, so a run is one component. The cells are
+  // 2.5 hull steps (1 cm), coarser only when the runs add up to more than kMaxPoints cells (a
+  // single view of a mask far away casts rays metres long): bounded work, and pockets closer
+  // to the body than a cell join it, which only makes the box larger.
+  constexpr double kMaxPoints = 250000;
+  double length_m = 0;
+  for (const auto& k : kept)
+    for (const Run& run : k) length_m += (run.last - run.first).norm();
+  const double cell_m = std::max({0.01, 2.5 * o.hull_step_m, length_m / kMaxPoints});
+  std::vector<const Run*> runs;
+  std::vector<std::uint32_t> run_of_point;
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(static_cast<std::size_t>(length_m / cell_m) + 2 * rays.size() + 16);
+  run_of_point.reserve(points.capacity());
+  for (const auto& k : kept)
+    for (const Run& run : k) {
+      const double length = (run.last - run.first).norm();
+      const int pieces = std::max(1, static_cast<int>(std::ceil(length / cell_m)));
+      for (int q = 0; q <= pieces; ++q) {
+        points.push_back(run.first + (run.last - run.first) * (static_cast<double>(q) / pieces));
+        run_of_point.push_back(static_cast<std::uint32_t>(runs.size()));
+      }
+      runs.push_back(&run);
+    }
+  if (runs.empty())
     return Diagnostics{{scene.root_dir, 0, 0, "objects",
                         "the visual hull of id " + std::to_string(id) + " is empty (the views' masks do not agree)"}};
+  const Eigen::Map<const Eigen::Matrix3Xd> point_matrix(points.front().data(), 3, static_cast<Eigen::Index>(points.size()));
+  const std::vector<std::uint32_t> label = internal::clusterLabels(point_matrix, cell_m);
+  std::vector<std::uint32_t> run_label(runs.size());
+  for (std::size_t i = 0; i < label.size(); ++i) run_label[run_of_point[i]] = label[i];
+  std::vector<std::size_t> sizes(*std::max_element(label.begin(), label.end()) + std::size_t{1}, 0);
+  for (std::size_t r = 0; r < runs.size(); ++r) sizes[run_label[r]] += runs[r]->samples;
+  const auto largest = static_cast<std::uint32_t>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
   HullResult out;
   out.constraining_cameras = cameras.size();
-  out.samples_base.resize(3, static_cast<Eigen::Index>(total));
+  std::size_t ends = 0;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    if (run_label[r] == largest) ends += runs[r]->samples > 1 ? 2 : 1;
+  out.samples_base.resize(3, static_cast<Eigen::Index>(ends));
   Eigen::Index c = 0;
-  for (const auto& k : kept)
-    for (const auto& p : k) out.samples_base.col(c++) = p;
-  // The object is one body: keep the largest connected part. Apart from it are pockets that no
-  // other view can clear, such as the inside of an object seen through a transparent one.
-  const std::vector<std::uint32_t> label = clusterLabels(out.samples_base, std::max(0.01, 2.5 * o.hull_step_m));
-  std::map<std::uint32_t, std::size_t> sizes;
-  for (const auto l : label) ++sizes[l];
-  if (sizes.size() > 1) {
-    const auto largest = std::max_element(sizes.begin(), sizes.end(), [](const auto& x, const auto& y) {
-                           return x.second < y.second;
-                         })->first;
-    std::vector<char> keep(label.size());
-    for (std::size_t i = 0; i < label.size(); ++i) keep[i] = label[i] == largest;
-    compactColumns(&out.samples_base, keep);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (run_label[r] != largest) continue;
+    out.samples_base.col(c++) = runs[r]->first;
+    if (runs[r]->samples > 1) out.samples_base.col(c++) = runs[r]->last;
   }
   return out;
 }

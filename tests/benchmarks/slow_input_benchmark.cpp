@@ -48,12 +48,15 @@ using namespace tangent;
 
 using Clock = std::chrono::steady_clock;
 
-const char* const kInputs[] = {"default", "spread", "million", "flying", "whole"};
+// "glass" (the bundled tabletop_glass_4cam: two transparent objects and a dark one, hulled) is
+// the reference of the hull stage, which the default scene does not run
+const char* const kInputs[] = {"default", "glass", "spread", "million", "flying", "whole"};
 
 struct Input {
   bench::SyntheticScene scene;
   std::size_t pixels = 0;                    // image pixels over all views
   std::size_t lifted = 0;                    // liftView's points: objects and background samples
+  std::size_t hull_pixels = 0;               // mask pixels, over all views, of the objects given hulls
   std::vector<perception::ObjectCloud> fused;  // fuseObjects of the lifted views: what cleaning gets
   std::size_t fused_points = 0;
   Eigen::Matrix3Xd background;               // every view's background samples: the plane's input
@@ -69,7 +72,8 @@ bench::SyntheticScene load(const std::string& name) {
   if (name == "million") return bench::millionScene();
   if (name == "flying") return bench::flyingScene();
   if (name == "whole") return bench::wholeImageScene();
-  const std::string dir = std::string(TANGENT_SOURCE_DIR) + "/data/scenes/tabletop_3cam";
+  const std::string dir =
+      std::string(TANGENT_SOURCE_DIR) + (name == "glass" ? "/data/scenes/tabletop_glass_4cam" : "/data/scenes/tabletop_3cam");
   bench::SyntheticScene s{perception::readSceneDescription(dir).value(), {}};
   s.views = perception::loadViews(s.description).value();
   return s;
@@ -92,6 +96,13 @@ const Input& input(const std::string& name) {
     in.lifted += static_cast<std::size_t>(lifted.back().background.cols());
   }
   in.fused = perception::fuseObjects(in.scene.description, lifted);
+  // the hull's work grows with the masks of the objects it bounds: one run tells which those are
+  const auto run = perception::runScenePipeline(in.scene.description, in.scene.views, options);
+  if (run)
+    for (const auto& fit : run->fits)
+      if (fit.source.method == constraints::BoxSourceMethod::kHull)
+        for (const auto& view : in.scene.views)
+          in.hull_pixels += static_cast<std::size_t>(std::count(view.mask.ids.begin(), view.mask.ids.end(), fit.id));
   for (const auto& c : in.fused) in.fused_points += static_cast<std::size_t>(c.points_base.cols());
   Eigen::Index background = 0;
   for (const auto& l : lifted) background += l.background.cols();
@@ -128,6 +139,7 @@ std::array<double, kStages> stageMs(const perception::StageTimes& t) {
 struct PerPoint {
   std::array<double, kStages> ns_pt{};
   double lift_ns_px = 0;
+  double hull_ns_px = 0;  // per mask pixel of the hulled objects
 };
 
 // mean stage times of `iterations` runs, per lifted point and per pixel
@@ -136,6 +148,7 @@ PerPoint perPoint(const Input& in, const std::array<double, kStages>& ms_sum, do
   const double points = static_cast<double>(std::max<std::size_t>(in.lifted, 1));
   for (int s = 0; s < kStages; ++s) p.ns_pt[static_cast<std::size_t>(s)] = ms_sum[static_cast<std::size_t>(s)] / iterations * 1e6 / points;
   p.lift_ns_px = ms_sum[0] / iterations * 1e6 / static_cast<double>(in.pixels);
+  if (in.hull_pixels > 0) p.hull_ns_px = ms_sum[6] / iterations * 1e6 / static_cast<double>(in.hull_pixels);
   return p;
 }
 
@@ -145,25 +158,32 @@ perception::PipelineOptions stageOptions() {
   return options;
 }
 
-// The reference of the <stage>_x counters: the default scene's figures in this run, the median
-// of three runs made before the benchmarks start.
+// The reference of the <stage>_x counters: the default scene's figures in this run (the glass
+// scene's for hull_px_x), the median of three runs made before the benchmarks start.
+PerPoint referenceFigures(const std::string& name) {
+  const Input& in = input(name);
+  std::array<std::vector<double>, kStages> runs;
+  for (int i = 0; i < 3; ++i) {
+    const auto r = perception::runScenePipeline(in.scene.description, in.scene.views, stageOptions());
+    const auto ms = stageMs(r.value().times);
+    for (int s = 0; s < kStages; ++s) runs[static_cast<std::size_t>(s)].push_back(ms[static_cast<std::size_t>(s)]);
+  }
+  std::array<double, kStages> median{};
+  for (int s = 0; s < kStages; ++s) {
+    auto& v = runs[static_cast<std::size_t>(s)];
+    std::nth_element(v.begin(), v.begin() + 1, v.end());
+    median[static_cast<std::size_t>(s)] = v[1];
+  }
+  return perPoint(in, median, 1);
+}
+
 const PerPoint& defaultFigures() {
-  static const PerPoint figures = [] {
-    const Input& in = input("default");
-    std::array<std::vector<double>, kStages> runs;
-    for (int i = 0; i < 3; ++i) {
-      const auto r = perception::runScenePipeline(in.scene.description, in.scene.views, stageOptions());
-      const auto ms = stageMs(r.value().times);
-      for (int s = 0; s < kStages; ++s) runs[static_cast<std::size_t>(s)].push_back(ms[static_cast<std::size_t>(s)]);
-    }
-    std::array<double, kStages> median{};
-    for (int s = 0; s < kStages; ++s) {
-      auto& v = runs[static_cast<std::size_t>(s)];
-      std::nth_element(v.begin(), v.begin() + 1, v.end());
-      median[static_cast<std::size_t>(s)] = v[1];
-    }
-    return perPoint(in, median, 1);
-  }();
+  static const PerPoint figures = referenceFigures("default");
+  return figures;
+}
+
+const PerPoint& glassFigures() {
+  static const PerPoint figures = referenceFigures("glass");
   return figures;
 }
 
@@ -195,6 +215,9 @@ void BM_Stages(benchmark::State& state, const std::string& name) {
   }
   state.counters["lift_ns_px"] = mine.lift_ns_px;
   state.counters["lift_px_x"] = ratio(mine.lift_ns_px, reference.lift_ns_px);
+  state.counters["hull_pixels"] = static_cast<double>(in.hull_pixels);
+  state.counters["hull_ns_px"] = mine.hull_ns_px;
+  state.counters["hull_px_x"] = ratio(mine.hull_ns_px, glassFigures().hull_ns_px);
 }
 
 // every fused cloud of the input through cleanCloud (copies made outside the timed region)
@@ -372,15 +395,25 @@ void printSummary(const SummaryReporter& reporter) {
       const double ns_pt = f->counters.at(std::string(kStageNames[s]) + "_ns_pt");
       const double ms = ns_pt * std::max(points, 1.0) * 1e-6;
       const double x = ratio(std::string(kStageNames[s]) + "_ns_pt", std::string(kStageNames[s]) + "_x");
-      if (points > 0)
+      if (points > 0 && x > 0)
         std::printf("  %-8s %10.0f %10.0f  %-12s %10.2f %9.1f %10.2f\n", s == 0 ? name : "", points, pixels,
                     kStageNames[s], ms, ns_pt, x);
+      else if (points > 0)  // the default scene does not run this stage (the hull)
+        std::printf("  %-8s %10.0f %10.0f  %-12s %10.2f %9.1f %10s\n", s == 0 ? name : "", points, pixels,
+                    kStageNames[s], ms, ns_pt, "-");
       else
         std::printf("  %-8s %10.0f %10.0f  %-12s %10.2f %9s %10s\n", s == 0 ? name : "", points, pixels, kStageNames[s],
                     ms, "-", "-");
     }
     std::printf("  %-8s %10s %10s  %-12s %10s %9.1f %10.2f   (lift per image pixel)\n", "", "", "", "lift/px", "",
                 f->counters.at("lift_ns_px"), ratio("lift_ns_px", "lift_px_x"));
+    if (f->counters.at("hull_pixels") > 0) {
+      const auto* g = find("BM_Stages/glass");
+      const double x = g && g->counters.at("hull_ns_px") > 0 ? f->counters.at("hull_ns_px") / g->counters.at("hull_ns_px")
+                                                              : f->counters.at("hull_px_x");
+      std::printf("  %-8s %10s %10.0f  %-12s %10s %9.1f %10.2f   (hull per mask pixel of hulled objects, x glass)\n", "",
+                  "", f->counters.at("hull_pixels"), "hull/px", "", f->counters.at("hull_ns_px"), x);
+    }
   }
   bool header = false;
   const auto* reference = find("BM_Clean/default");
@@ -465,7 +498,8 @@ int main(int argc, char** argv) {
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  defaultFigures();  // the reference, before any benchmark runs
+  defaultFigures();  // the references, before any benchmark runs
+  glassFigures();
   SummaryReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();

@@ -5,10 +5,14 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "../common/look_at.hpp"
+#include "detail/clusters.hpp"
 #include "tangent/perception/multiview.hpp"
 
 namespace tangent::perception {
@@ -303,6 +307,78 @@ void expectHullHolds(const Block& b, const Rig& r, double max_ratio) {
   EXPECT_LE(grown.volume(), max_ratio * truth) << grown.size_m.transpose();
   // nothing below the table (but the plane's uncertainty)
   for (Eigen::Index i = 0; i < hull->samples_base.cols(); ++i) ASSERT_GE(hull->samples_base(2, i), -o.support_depth_m - 1e-9);
+}
+
+// The brute-force reference of clusterLabels: points whose cells (floor((p - min) * (1 / cell))) differ
+// by at most one on every axis are joined, over every pair; components numbered in the order of
+// their lowest cell, as clusterLabels numbers them.
+std::vector<std::uint32_t> referenceClusters(const Eigen::Matrix3Xd& pts, double cell_m) {
+  const Eigen::Index n = pts.cols();
+  const Eigen::Vector3d lo = pts.rowwise().minCoeff();
+  std::vector<Eigen::Vector3d> cell(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) cell[static_cast<std::size_t>(i)] = ((pts.col(i) - lo) * (1.0 / cell_m)).array().floor();
+  std::vector<std::size_t> parent(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  const auto find = [&](std::size_t a) {
+    while (parent[a] != a) a = parent[a];
+    return a;
+  };
+  for (std::size_t i = 0; i < parent.size(); ++i)
+    for (std::size_t j = i + 1; j < parent.size(); ++j)
+      if ((cell[i] - cell[j]).cwiseAbs().maxCoeff() <= 1) parent[find(j)] = find(i);
+  // each component's lowest cell, lexicographically (x, y, z)
+  const auto less = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::vector<std::size_t> roots;
+  std::vector<Eigen::Vector3d> lowest;
+  std::vector<std::size_t> root_of(parent.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) {
+    const std::size_t r = find(i);
+    const auto it = std::find(roots.begin(), roots.end(), r);
+    root_of[i] = static_cast<std::size_t>(it - roots.begin());
+    if (it == roots.end()) {
+      roots.push_back(r);
+      lowest.push_back(cell[i]);
+    } else if (less(cell[i], lowest[root_of[i]])) {
+      lowest[root_of[i]] = cell[i];
+    }
+  }
+  std::vector<std::size_t> rank(roots.size());
+  for (std::size_t a = 0; a < roots.size(); ++a)
+    for (std::size_t b = 0; b < roots.size(); ++b) rank[a] += less(lowest[b], lowest[a]) ? 1 : 0;
+  std::vector<std::uint32_t> label(parent.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) label[i] = static_cast<std::uint32_t>(rank[root_of[i]]);
+  return label;
+}
+
+TEST(Multiview, ClustersMatchTheBruteForceReference) {
+  std::mt19937 rng(1010);
+  for (int trial = 0; trial < 40; ++trial) {
+    // clumps of points of every size and spread, some touching, some apart, some over metres
+    std::uniform_int_distribution<int> clumps_of(1, 8), points_of(1, 60);
+    std::uniform_real_distribution<double> centre(-0.3, 0.3), spread(0.001, 0.05), unit(-1, 1);
+    const double scale = trial % 5 == 4 ? 20.0 : 1.0;  // every fifth trial spread over tens of metres
+    std::vector<Eigen::Vector3d> points;
+    const int clumps = clumps_of(rng);
+    for (int c = 0; c < clumps; ++c) {
+      const Eigen::Vector3d mid(scale * centre(rng), scale * centre(rng), scale * centre(rng));
+      const double s = spread(rng);
+      for (int k = points_of(rng); k > 0; --k) points.push_back(mid + s * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
+    }
+    Eigen::Matrix3Xd pts(3, static_cast<Eigen::Index>(points.size()));
+    for (std::size_t i = 0; i < points.size(); ++i) pts.col(static_cast<Eigen::Index>(i)) = points[i];
+    const double cell_m = trial % 3 == 0 ? 0.02 : 0.01;
+    EXPECT_EQ(internal::clusterLabels(pts, cell_m), referenceClusters(pts, cell_m)) << "trial " << trial;
+  }
+  // diagonal neighbours in every direction join; two cells apart do not
+  Eigen::Matrix3Xd pts(3, 4);
+  pts.col(0) << 0.0, 0.015, 0.0;       // cell (0, 1, 0) (the cells start at the cloud's minimum)
+  pts.col(1) << 0.015, 0.0, 0.015;     // (1, 0, 1): (+1, -1, +1) from the first
+  pts.col(2) << 0.025, 0.015, 0.025;   // (2, 1, 2): (+1, +1, +1) from the second
+  pts.col(3) << 0.045, 0.015, 0.025;   // (4, 1, 2): two cells past the third
+  EXPECT_EQ(internal::clusterLabels(pts, 0.01), (std::vector<std::uint32_t>{0, 0, 0, 1}));
+  EXPECT_TRUE(internal::clusterLabels(Eigen::Matrix3Xd(3, 0), 0.01).empty());
 }
 
 TEST(Multiview, VisualHullOfADarkObjectHoldsIt) {

@@ -45,7 +45,10 @@ std::vector<std::pair<std::uint32_t, DepthShares>> countMaskDepths(const std::ve
 std::size_t keepNearestCluster(ObjectCloud* cloud, const calib::CameraModel& camera, const PipelineOptions& options);
 
 struct HullResult {
-  Eigen::Matrix3Xd samples_base;  // points inside every view's viewing cone, above the table
+  // The ends of the hull's runs: along each ray, a run of consecutive samples inside every
+  // view's viewing cone, above the table. Every sample lies between the two ends of its run,
+  // so a box (or the convex hull) around these holds the whole sampled hull.
+  Eigen::Matrix3Xd samples_base;
   std::size_t constraining_cameras = 0;  // cameras whose masks hold the object
 };
 
