@@ -10,13 +10,20 @@
 // BM_Stages/<input> (one thread, so that times per point compare): counters points (lifted:
 // object points + background samples), pixels (over all views), and per stage <stage>_ns_pt
 // (ns per lifted point) and <stage>_x (that over the default scene's, the median of three runs
-// made before the benchmarks start; the summary divides the medians). The lift stage is also
-// given per image pixel (lift_ns_px, lift_px_x): every pixel flies in "flying", so nothing is
-// lifted there. BM_Clean/<input> and BM_PclClean/<input>: every fused cloud of the input cleaned;
-// counters ns_pt (per raw point), ns_centroid (per voxel centroid: the outlier removal works on
-// those, and a sparse cloud has nearly one per point), centroids and kept (centroids after the
-// outlier removal). BM_Plane/<input> and BM_PclPlane/<input>: the table plane on the background
-// samples of every view; counters points and inliers. The summary at the end has the tables.
+// made before the benchmarks start; the summary divides the medians). Stages whose work is not
+// per lifted point are also given per their own unit: the lift per image pixel (lift_ns_px,
+// lift_px_x: every pixel flies in "flying", so nothing is lifted there), the fuse per fused
+// object point (fuse_ns_fpt, fuse_fpt_x), and the hull per mask pixel of the objects it bounds
+// (hull_ns_px, hull_px_x), against the bundled glass scene (tabletop_glass_4cam: two
+// transparent objects and a dark one, hulled), since the default scene has no hull. The fuse
+// copies each object's points into one block: past 32 MB (the million input), glibc maps every
+// such block fresh and the copy pays the page faults (with MALLOC_MMAP_THRESHOLD_=33554432 it
+// runs at the default scene's rate per point).
+// BM_Clean/<input> and BM_PclClean/<input>: every fused cloud of the input cleaned; counters
+// ns_pt (per raw point), ns_centroid (per voxel centroid: the outlier removal works on those,
+// and a sparse cloud has nearly one per point), centroids and kept (centroids after the outlier
+// removal). BM_Plane/<input> and BM_PclPlane/<input>: the table plane on the background samples
+// of every view; counters points and inliers. The summary at the end has the tables.
 #include <benchmark/benchmark.h>
 
 #ifdef TANGENT_BENCH_PCL
@@ -140,6 +147,7 @@ struct PerPoint {
   std::array<double, kStages> ns_pt{};
   double lift_ns_px = 0;
   double hull_ns_px = 0;  // per mask pixel of the hulled objects
+  double fuse_ns_fpt = 0;  // per fused point (object points only: the lifted points hold the background too)
 };
 
 // mean stage times of `iterations` runs, per lifted point and per pixel
@@ -148,6 +156,7 @@ PerPoint perPoint(const Input& in, const std::array<double, kStages>& ms_sum, do
   const double points = static_cast<double>(std::max<std::size_t>(in.lifted, 1));
   for (int s = 0; s < kStages; ++s) p.ns_pt[static_cast<std::size_t>(s)] = ms_sum[static_cast<std::size_t>(s)] / iterations * 1e6 / points;
   p.lift_ns_px = ms_sum[0] / iterations * 1e6 / static_cast<double>(in.pixels);
+  if (in.fused_points > 0) p.fuse_ns_fpt = ms_sum[2] / iterations * 1e6 / static_cast<double>(in.fused_points);
   if (in.hull_pixels > 0) p.hull_ns_px = ms_sum[6] / iterations * 1e6 / static_cast<double>(in.hull_pixels);
   return p;
 }
@@ -215,6 +224,9 @@ void BM_Stages(benchmark::State& state, const std::string& name) {
   }
   state.counters["lift_ns_px"] = mine.lift_ns_px;
   state.counters["lift_px_x"] = ratio(mine.lift_ns_px, reference.lift_ns_px);
+  state.counters["fused_points"] = static_cast<double>(in.fused_points);
+  state.counters["fuse_ns_fpt"] = mine.fuse_ns_fpt;
+  state.counters["fuse_fpt_x"] = ratio(mine.fuse_ns_fpt, reference.fuse_ns_fpt);
   state.counters["hull_pixels"] = static_cast<double>(in.hull_pixels);
   state.counters["hull_ns_px"] = mine.hull_ns_px;
   state.counters["hull_px_x"] = ratio(mine.hull_ns_px, glassFigures().hull_ns_px);
@@ -407,6 +419,10 @@ void printSummary(const SummaryReporter& reporter) {
     }
     std::printf("  %-8s %10s %10s  %-12s %10s %9.1f %10.2f   (lift per image pixel)\n", "", "", "", "lift/px", "",
                 f->counters.at("lift_ns_px"), ratio("lift_ns_px", "lift_px_x"));
+    if (f->counters.at("fused_points") > 0)
+      std::printf("  %-8s %10s %10.0f  %-12s %10s %9.1f %10.2f   (fuse per fused object point)\n", "", "",
+                  f->counters.at("fused_points"), "fuse/fused", "", f->counters.at("fuse_ns_fpt"),
+                  ratio("fuse_ns_fpt", "fuse_fpt_x"));
     if (f->counters.at("hull_pixels") > 0) {
       const auto* g = find("BM_Stages/glass");
       const double x = g && g->counters.at("hull_ns_px") > 0 ? f->counters.at("hull_ns_px") / g->counters.at("hull_ns_px")
