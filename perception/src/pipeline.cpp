@@ -613,8 +613,78 @@ std::string percent(double share) {
 
 }  // namespace
 
+Diagnostics checkPipelineOptions(const PipelineOptions& o) {
+  Diagnostics out;
+  const auto bad = [&](const char* key, const std::string& what) { out.push_back({"", 0, 0, key, what}); };
+  const auto num = [](double v) {
+    std::ostringstream text;
+    text << v;
+    return text.str();
+  };
+  // finite numbers at least `lo` (strictly above it when `strict`)
+  const auto atLeast = [&](const char* key, double v, double lo, bool strict) {
+    if (!std::isfinite(v) || v < lo || (strict && v == lo))
+      bad(key, "must be a finite number " + std::string(strict ? "> " : ">= ") + num(lo) +
+                   ", not " + num(v));
+  };
+  const auto share = [&](const char* key, double v) {
+    if (!(v >= 0 && v <= 1)) bad(key, "must be a share in [0, 1], not " + num(v));
+  };
+  const auto count = [&](const char* key, long long v, long long lo) {
+    if (v < lo) bad(key, "must be >= " + std::to_string(lo) + ", not " + std::to_string(v));
+  };
+  count("erode_px", o.erode_px, 0);
+  atLeast("depth_min_m", o.depth_min_m, 0, false);
+  atLeast("depth_max_m", o.depth_max_m, 0, true);
+  if (std::isfinite(o.depth_min_m) && std::isfinite(o.depth_max_m) && !(o.depth_max_m > o.depth_min_m))
+    bad("depth_max_m", "must exceed depth_min_m (" + num(o.depth_min_m) + "), not " +
+                           num(o.depth_max_m));
+  atLeast("discontinuity_abs_m", o.discontinuity_abs_m, 0, false);
+  atLeast("discontinuity_rel", o.discontinuity_rel, 0, false);
+  count("depth_median_px", o.depth_median_px, 0);
+  count("consistency_mask_px", o.consistency_mask_px, 0);
+  atLeast("consistency_depth_abs_m", o.consistency_depth_abs_m, 0, false);
+  atLeast("consistency_depth_rel", o.consistency_depth_rel, 0, false);
+  if (!std::isfinite(o.table_band_m)) bad("table_band_m", "must be a finite number, not " + num(o.table_band_m));
+  atLeast("cluster_cell_m", o.cluster_cell_m, 0, false);
+  share("cluster_min_share", o.cluster_min_share);
+  share("min_depth_share", o.min_depth_share);
+  count("hull_mask_px", o.hull_mask_px, 0);
+  atLeast("hull_step_m", o.hull_step_m, 0, true);
+  count("hull_stride_px", o.hull_stride_px, 1);
+  count("silhouette_min_component_px", o.silhouette_min_component_px, 0);
+  atLeast("silhouette_dilate_px", o.silhouette_dilate_px, 0, false);
+  atLeast("voxel_m", o.voxel_m, 0, false);
+  count("outlier_neighbours", o.outlier_neighbours, 0);
+  atLeast("outlier_stddev", o.outlier_stddev, 0, true);
+  atLeast("plane_threshold_m", o.plane_threshold_m, 0, true);
+  count("background_stride_px", o.background_stride_px, 1);
+  atLeast("min_thickness_m", o.min_thickness_m, 0, false);
+  atLeast("support_gap_m", o.support_gap_m, 0, false);
+  share("free_space_fraction", o.free_space_fraction);
+  atLeast("support_depth_m", o.support_depth_m, 0, false);
+  atLeast("clearance_m", o.clearance_m, 0, false);
+  count("threads", o.threads, 0);
+  if (o.table) {
+    if (!o.table->normal.allFinite() || std::abs(o.table->normal.norm() - 1) > 1e-6)
+      bad("table.normal", "must be a finite unit vector");
+    if (!std::isfinite(o.table->offset_m)) bad("table.offset_m", "must be a finite number");
+  }
+  if (o.workspace) {
+    if (!o.workspace->min_m.allFinite() || !o.workspace->max_m.allFinite())
+      bad("workspace", "min_m and max_m must be finite");
+    else if ((o.workspace->min_m.array() > o.workspace->max_m.array()).any())
+      bad("workspace", "min_m must not exceed max_m on any axis");
+  }
+  return out;
+}
+
 Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::vector<View>& views,
                                      const PipelineOptions& options) {
+  if (Diagnostics problems = checkPipelineOptions(options); !problems.empty()) {
+    for (auto& d : problems) d.key = "options." + d.key;
+    return problems;
+  }
   if (views.empty()) return Diagnostics{{scene.root_dir, 0, 0, "frames", "the scene has no views"}};
   SceneResult result;
   for (const auto& camera : scene.cameras) result.camera_names.push_back(camera.model.name);

@@ -7,7 +7,11 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <limits>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "../common/seeded_random.hpp"
 #include "scene_fixture.hpp"
@@ -22,6 +26,87 @@ using test::oneCameraScene;
 // Eigen's == needs equal sizes
 bool sameMatrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() && a == b;
+}
+
+// Options from the API are checked as the CLI's flags are: NaN, infinities and out-of-range
+// values are refused with the option's name, before any work.
+TEST(Pipeline, BadOptionsAreRefusedByName) {
+  EXPECT_TRUE(checkPipelineOptions(PipelineOptions{}).empty());
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::pair<const char*, double PipelineOptions::*>> reals = {
+      {"depth_min_m", &PipelineOptions::depth_min_m},
+      {"depth_max_m", &PipelineOptions::depth_max_m},
+      {"discontinuity_abs_m", &PipelineOptions::discontinuity_abs_m},
+      {"discontinuity_rel", &PipelineOptions::discontinuity_rel},
+      {"consistency_depth_abs_m", &PipelineOptions::consistency_depth_abs_m},
+      {"consistency_depth_rel", &PipelineOptions::consistency_depth_rel},
+      {"table_band_m", &PipelineOptions::table_band_m},
+      {"cluster_cell_m", &PipelineOptions::cluster_cell_m},
+      {"cluster_min_share", &PipelineOptions::cluster_min_share},
+      {"min_depth_share", &PipelineOptions::min_depth_share},
+      {"hull_step_m", &PipelineOptions::hull_step_m},
+      {"silhouette_dilate_px", &PipelineOptions::silhouette_dilate_px},
+      {"voxel_m", &PipelineOptions::voxel_m},
+      {"outlier_stddev", &PipelineOptions::outlier_stddev},
+      {"plane_threshold_m", &PipelineOptions::plane_threshold_m},
+      {"min_thickness_m", &PipelineOptions::min_thickness_m},
+      {"support_gap_m", &PipelineOptions::support_gap_m},
+      {"free_space_fraction", &PipelineOptions::free_space_fraction},
+      {"support_depth_m", &PipelineOptions::support_depth_m},
+      {"clearance_m", &PipelineOptions::clearance_m}};
+  const auto keys = [](const Diagnostics& d) {
+    std::vector<std::string> out;
+    for (const auto& e : d) out.push_back(e.key);
+    return out;
+  };
+  for (const auto& [name, member] : reals)
+    for (const double bad : {nan, inf, -inf}) {
+      PipelineOptions o;
+      o.*member = bad;
+      const auto d = checkPipelineOptions(o);
+      ASSERT_FALSE(d.empty()) << name << " = " << bad;
+      EXPECT_EQ(d.front().key, name) << name << " = " << bad;
+    }
+  // negatives where a size is meant; the table band may be negative (below the plane)
+  for (const auto& [name, member] : reals) {
+    PipelineOptions o;
+    o.*member = -0.5;
+    EXPECT_EQ(checkPipelineOptions(o).empty(), std::string(name) == "table_band_m") << name;
+  }
+  const std::vector<std::pair<const char*, int PipelineOptions::*>> ints = {
+      {"erode_px", &PipelineOptions::erode_px},
+      {"depth_median_px", &PipelineOptions::depth_median_px},
+      {"consistency_mask_px", &PipelineOptions::consistency_mask_px},
+      {"hull_mask_px", &PipelineOptions::hull_mask_px},
+      {"hull_stride_px", &PipelineOptions::hull_stride_px},
+      {"silhouette_min_component_px", &PipelineOptions::silhouette_min_component_px},
+      {"outlier_neighbours", &PipelineOptions::outlier_neighbours},
+      {"background_stride_px", &PipelineOptions::background_stride_px},
+      {"threads", &PipelineOptions::threads}};
+  for (const auto& [name, member] : ints) {
+    PipelineOptions o;
+    o.*member = -1;
+    EXPECT_EQ(keys(checkPipelineOptions(o)), std::vector<std::string>{name});
+  }
+  PipelineOptions o;
+  o.hull_stride_px = 0;  // a stride of 0 would cast no rays
+  EXPECT_EQ(keys(checkPipelineOptions(o)), std::vector<std::string>{"hull_stride_px"});
+  o = {};
+  o.depth_max_m = 0.05;  // below depth_min_m
+  EXPECT_EQ(keys(checkPipelineOptions(o)), std::vector<std::string>{"depth_max_m"});
+  o = {};
+  o.table = constraints::Plane{"table", Eigen::Vector3d(0, 0, 2), 0.0};
+  EXPECT_EQ(keys(checkPipelineOptions(o)), std::vector<std::string>{"table.normal"});
+  o = {};
+  o.workspace = constraints::Workspace{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, -1, 1)};
+  EXPECT_EQ(keys(checkPipelineOptions(o)), std::vector<std::string>{"workspace"});
+  // and the pipeline refuses them before any work, with the key under options.
+  o = {};
+  o.voxel_m = nan;
+  const auto scene = oneCameraScene();
+  const auto result = runScenePipeline(scene, {}, o);
+  ASSERT_FALSE(result);
+  EXPECT_NE(result.message().find("options.voxel_m"), std::string::npos) << result.message();
 }
 
 TEST(Pipeline, LiftsPixelsThroughThePinholeModelIntoTheBaseFrame) {

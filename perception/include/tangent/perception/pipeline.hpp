@@ -204,7 +204,13 @@ using Progress = std::function<void(std::size_t, std::size_t, const std::string&
 // All views of the scene (every camera at every frame), loaded, with the errors of every view.
 Result<std::vector<View>> loadViews(const SceneDescription& scene, const Progress& progress = {});
 
-// Views -> constraint set. Errors: no views, a view whose camera is invalid, nothing usable.
+// Every option that is NaN, infinite where a number is meant, or out of its range (a negative
+// size, a share outside [0, 1], depth_max_m <= depth_min_m, a table normal that is not unit
+// length, a workspace with min > max): one diagnostic each, its key the option's name.
+Diagnostics checkPipelineOptions(const PipelineOptions& options);
+
+// Views -> constraint set. Errors: bad options (checkPipelineOptions), no views, a view whose
+// camera is invalid, nothing usable.
 Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::vector<View>& views,
                                      const PipelineOptions& options);
 
