@@ -23,7 +23,9 @@
 // ns_pt (per raw point), ns_centroid (per voxel centroid: the outlier removal works on those,
 // and a sparse cloud has nearly one per point), centroids and kept (centroids after the outlier
 // removal). BM_Plane/<input> and BM_PclPlane/<input>: the table plane on the background samples
-// of every view; counters points and inliers. The summary at the end has the tables.
+// of every view; counters points and inliers. BM_Cluster/<input> and BM_PclCluster/<input>: the
+// connected components of every fused cloud, ours and PCL's EuclideanClusterExtraction; counters
+// points and clusters. The summary at the end has the tables.
 #include <benchmark/benchmark.h>
 
 #ifdef TANGENT_BENCH_PCL
@@ -33,6 +35,8 @@
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 #endif
 
@@ -40,11 +44,13 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "detail/clusters.hpp"
 #include "slow_inputs.hpp"
 #include "tangent/perception/pipeline.hpp"
 #include "tangent/perception/scene_description.hpp"
@@ -313,6 +319,53 @@ void BM_PclClean(benchmark::State& state, const std::string& name) {
 }
 #endif
 
+// connected components of every fused cloud (what the fuse stage runs on an object one camera
+// sees: 26-connected cells of cluster_cell_m); counters points and clusters
+void BM_Cluster(benchmark::State& state, const std::string& name) {
+  const Input& in = input(name);
+  const perception::PipelineOptions options;
+  std::size_t clusters = 0;
+  for (auto _ : state) {
+    clusters = 0;
+    for (const auto& c : in.fused) {
+      if (c.points_base.cols() == 0) continue;
+      const auto label = perception::internal::clusterLabels(c.points_base, options.cluster_cell_m);
+      clusters += *std::max_element(label.begin(), label.end()) + std::size_t{1};
+      benchmark::DoNotOptimize(label.data());
+    }
+  }
+  state.counters["points"] = static_cast<double>(in.fused_points);
+  state.counters["clusters"] = static_cast<double>(clusters);
+}
+
+#ifdef TANGENT_BENCH_PCL
+// PCL's Euclidean clustering with the tolerance of one cell (every PCL cluster lies inside one of
+// ours: multiview_test.cpp, ClustersAreUnionsOfPclEuclideanClusters), its k-d tree built inside
+void BM_PclCluster(benchmark::State& state, const std::string& name) {
+  const Input& in = input(name);
+  const perception::PipelineOptions options;
+  std::size_t clusters = 0;
+  for (auto _ : state) {
+    clusters = 0;
+    for (const auto& cloud : in.pcl_fused) {
+      if (cloud->empty()) continue;
+      pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
+      auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+      extraction.setClusterTolerance(options.cluster_cell_m);
+      extraction.setMinClusterSize(1);
+      extraction.setMaxClusterSize(std::numeric_limits<pcl::uindex_t>::max());
+      extraction.setSearchMethod(tree);
+      extraction.setInputCloud(cloud);
+      std::vector<pcl::PointIndices> found;
+      extraction.extract(found);
+      clusters += found.size();
+    }
+  }
+  state.counters["points"] = static_cast<double>(in.fused_points);
+  state.counters["clusters"] = static_cast<double>(clusters);
+}
+#endif
+
 // the table plane on every view's background samples (the pipeline's plane stage)
 void BM_Plane(benchmark::State& state, const std::string& name) {
   const Input& in = input(name);
@@ -461,6 +514,23 @@ void printSummary(const SummaryReporter& reporter) {
   }
   header = false;
   for (const char* name : kInputs) {
+    const auto* ours = find(std::string("BM_Cluster/") + name);
+    if (!ours) continue;
+    const auto* theirs = find(std::string("BM_PclCluster/") + name);
+    if (!header) {
+      std::printf("\n  connected components, every fused cloud: ours (2 cm cells) vs PCL (EuclideanClusterExtraction, 2 cm)\n");
+      std::printf("  %-8s %9s %9s %9s %8s %16s\n", "input", "points", "ours ms", "PCL ms", "ours/PCL", "clusters ours/PCL");
+      header = true;
+    }
+    std::printf("  %-8s %9.0f %9.2f", name, ours->counters.at("points"), ours->time_ms);
+    if (theirs)
+      std::printf(" %9.2f %8.3f %9.0f/%.0f\n", theirs->time_ms, theirs->time_ms > 0 ? ours->time_ms / theirs->time_ms : 0.0,
+                  ours->counters.at("clusters"), theirs->counters.at("clusters"));
+    else
+      std::printf(" %9s\n", "(no PCL)");
+  }
+  header = false;
+  for (const char* name : kInputs) {
     const auto* ours = find(std::string("BM_Plane/") + name);
     if (!ours) continue;
     const auto* theirs = find(std::string("BM_PclPlane/") + name);
@@ -495,6 +565,21 @@ int main(int argc, char** argv) {
 #ifdef TANGENT_BENCH_PCL
     benchmark::RegisterBenchmark((std::string("BM_PclClean/") + n).c_str(),
                                  [n](benchmark::State& s) { BM_PclClean(s, n); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+#endif
+  }
+  // clustering: the inputs whose objects one camera sees (spread, whole), and the glass scene;
+  // PCL's radius searches on the dense clouds of the default scene and the million input would
+  // take minutes (a 2 cm ball holds hundreds of their points)
+  for (const char* name : {"glass", "spread", "whole"}) {
+    const std::string n = name;
+    benchmark::RegisterBenchmark((std::string("BM_Cluster/") + n).c_str(), [n](benchmark::State& s) { BM_Cluster(s, n); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+#ifdef TANGENT_BENCH_PCL
+    benchmark::RegisterBenchmark((std::string("BM_PclCluster/") + n).c_str(),
+                                 [n](benchmark::State& s) { BM_PclCluster(s, n); })
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
 #endif

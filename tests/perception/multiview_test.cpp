@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
 
 #include <algorithm>
 #include <cmath>
@@ -379,6 +383,54 @@ TEST(Multiview, ClustersMatchTheBruteForceReference) {
   pts.col(3) << 0.045, 0.015, 0.025;   // (4, 1, 2): two cells past the third
   EXPECT_EQ(internal::clusterLabels(pts, 0.01), (std::vector<std::uint32_t>{0, 0, 0, 1}));
   EXPECT_TRUE(internal::clusterLabels(Eigen::Matrix3Xd(3, 0), 0.01).empty());
+}
+
+// PCL's Euclidean clustering (pcl::EuclideanClusterExtraction), the tool one would reach for to
+// split a single view's depths, joins points closer than its tolerance; our cells join every
+// such pair too (their cells differ by at most one on each axis), and some pairs up to
+// 2 sqrt(3) cells apart. So with the tolerance one cell, every PCL cluster lies inside one of
+// ours, and ours are unions of PCL's. (Ours is linear in the points; PCL's radius searches are not:
+// slow_input_benchmark, BM_Cluster vs BM_PclCluster.)
+TEST(Multiview, ClustersAreUnionsOfPclEuclideanClusters) {
+  std::mt19937 rng(1011);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (int trial = 0; trial < 10; ++trial) {
+    // blobs of 300 points, some touching, some 3 to 10 cm apart
+    std::vector<Eigen::Vector3d> points;
+    for (int blob = 0; blob < 6; ++blob) {
+      const Eigen::Vector3d mid(0.08 * blob + 0.02 * unit(rng), 0.05 * unit(rng), 0.02 * unit(rng));
+      for (int k = 0; k < 300; ++k) points.push_back(mid + 0.015 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
+    }
+    Eigen::Matrix3Xd pts(3, static_cast<Eigen::Index>(points.size()));
+    auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      pts.col(static_cast<Eigen::Index>(i)) = points[i];
+      cloud->push_back(pcl::PointXYZ(static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
+                                     static_cast<float>(points[i].z())));
+    }
+    const double cell_m = 0.02;
+    const std::vector<std::uint32_t> ours = internal::clusterLabels(pts, cell_m);
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
+    auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+    extraction.setClusterTolerance(cell_m * (1 - 1e-4));  // float coordinates: a hair inside a cell
+    extraction.setMinClusterSize(1);
+    extraction.setSearchMethod(tree);
+    extraction.setInputCloud(cloud);
+    std::vector<pcl::PointIndices> theirs;
+    extraction.extract(theirs);
+    std::size_t covered = 0;
+    for (const auto& cluster : theirs) {
+      ASSERT_FALSE(cluster.indices.empty());
+      const std::uint32_t label = ours[static_cast<std::size_t>(cluster.indices.front())];
+      for (const auto i : cluster.indices) EXPECT_EQ(ours[static_cast<std::size_t>(i)], label) << "trial " << trial;
+      covered += cluster.indices.size();
+    }
+    EXPECT_EQ(covered, points.size());
+    // and ours are not one blob: the blobs 8 cm apart stay apart
+    const std::size_t components = *std::max_element(ours.begin(), ours.end()) + std::size_t{1};
+    EXPECT_GE(components, 2u) << "trial " << trial;
+    EXPECT_LE(components, theirs.size()) << "trial " << trial;
+  }
 }
 
 TEST(Multiview, VisualHullOfADarkObjectHoldsIt) {
