@@ -44,6 +44,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -548,55 +549,45 @@ void printSummary(const SummaryReporter& reporter) {
   }
 }
 
+
+// BM_<what>/<input> for every input, and BM_Pcl<what>/<input> beside it when `pcl` is given and
+// PCL was found
+void registerOn(const std::vector<std::string>& inputs, const std::string& what,
+                void (*ours)(benchmark::State&, const std::string&),
+                void (*pcl)(benchmark::State&, const std::string&) = nullptr) {
+  for (const std::string& n : inputs) {
+    benchmark::RegisterBenchmark(("BM_" + what + "/" + n).c_str(), [ours, n](benchmark::State& s) { ours(s, n); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    if (pcl)
+      benchmark::RegisterBenchmark(("BM_Pcl" + what + "/" + n).c_str(), [pcl, n](benchmark::State& s) { pcl(s, n); })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+  }
+}
+
+#ifdef TANGENT_BENCH_PCL
+constexpr auto kPclClean = &BM_PclClean;
+constexpr auto kPclCluster = &BM_PclCluster;
+constexpr auto kPclPlane = &BM_PclPlane;
+#else
+constexpr void (*kPclClean)(benchmark::State&, const std::string&) = nullptr;
+constexpr void (*kPclCluster)(benchmark::State&, const std::string&) = nullptr;
+constexpr void (*kPclPlane)(benchmark::State&, const std::string&) = nullptr;
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (const char* name : kInputs) {
-    const std::string n = name;
-    benchmark::RegisterBenchmark((std::string("BM_Stages/") + n).c_str(), [n](benchmark::State& s) { BM_Stages(s, n); })
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-  }
-  for (const char* name : kInputs) {
-    const std::string n = name;
-    benchmark::RegisterBenchmark((std::string("BM_Clean/") + n).c_str(), [n](benchmark::State& s) { BM_Clean(s, n); })
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-#ifdef TANGENT_BENCH_PCL
-    benchmark::RegisterBenchmark((std::string("BM_PclClean/") + n).c_str(),
-                                 [n](benchmark::State& s) { BM_PclClean(s, n); })
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-#endif
-  }
+  const std::vector<std::string> all(std::begin(kInputs), std::end(kInputs));
+  registerOn(all, "Stages", &BM_Stages);
+  registerOn(all, "Clean", &BM_Clean, kPclClean);
   // clustering: the inputs whose objects one camera sees (spread, whole), and the glass scene;
   // PCL's radius searches on the dense clouds of the default scene and the million input would
   // take minutes (a 2 cm ball holds hundreds of their points)
-  for (const char* name : {"glass", "spread", "whole"}) {
-    const std::string n = name;
-    benchmark::RegisterBenchmark((std::string("BM_Cluster/") + n).c_str(), [n](benchmark::State& s) { BM_Cluster(s, n); })
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-#ifdef TANGENT_BENCH_PCL
-    benchmark::RegisterBenchmark((std::string("BM_PclCluster/") + n).c_str(),
-                                 [n](benchmark::State& s) { BM_PclCluster(s, n); })
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-#endif
-  }
+  registerOn({"glass", "spread", "whole"}, "Cluster", &BM_Cluster, kPclCluster);
   // the plane: the inputs with a background (the default scene, the spread and million views)
-  for (const char* name : {"default", "spread", "million"}) {
-    const std::string n = name;
-    benchmark::RegisterBenchmark((std::string("BM_Plane/") + n).c_str(), [n](benchmark::State& s) { BM_Plane(s, n); })
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-#ifdef TANGENT_BENCH_PCL
-    benchmark::RegisterBenchmark((std::string("BM_PclPlane/") + n).c_str(),
-                                 [n](benchmark::State& s) { BM_PclPlane(s, n); })
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-#endif
-  }
+  registerOn({"default", "spread", "million"}, "Plane", &BM_Plane, kPclPlane);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   defaultFigures();  // the references, before any benchmark runs

@@ -34,6 +34,16 @@ struct ReportRun {
   SceneResult result;
 };
 
+// the pipeline on `run.scene` with its one view (frame 000000)
+ReportRun runOne(ReportRun run, View view) {
+  view.frame = "000000";
+  run.views = {std::move(view)};
+  auto r = runScenePipeline(run.scene, run.views, PipelineOptions{});
+  EXPECT_TRUE(r) << r.message();
+  if (r) run.result = std::move(r).value();
+  return run;
+}
+
 // one camera, a 50 x 50 pixel block 0.1 m high and a target that gets no box
 ReportRun blockScene() {
   ReportRun run;
@@ -47,12 +57,7 @@ ReportRun blockScene() {
       view.depth.depth_m[static_cast<std::size_t>(y * cam.model.width + x)] = 0.95f;
       view.mask.ids[static_cast<std::size_t>(y * cam.model.width + x)] = 2;
     }
-  view.frame = "000000";
-  run.views = {view};
-  auto r = runScenePipeline(run.scene, run.views, PipelineOptions{});
-  EXPECT_TRUE(r) << r.message();
-  if (r) run.result = std::move(r).value();
-  return run;
+  return runOne(std::move(run), std::move(view));
 }
 
 TEST(Report, SummaryHasARowPerObjectAndTheTable) {
@@ -151,12 +156,7 @@ ReportRun darkBlockScene() {
   View view = test::blockView(cam, 60, 100, 40, 80, 0.1);
   for (std::size_t i = 0; i < view.mask.ids.size(); ++i)
     if (view.mask.ids[i] == 1) view.depth.depth_m[i] = 0.0f;
-  view.frame = "000000";
-  run.views = {view};
-  auto r = runScenePipeline(run.scene, run.views, PipelineOptions{});
-  EXPECT_TRUE(r) << r.message();
-  if (r) run.result = std::move(r).value();
-  return run;
+  return runOne(std::move(run), std::move(view));
 }
 
 TEST(Report, AHullFromOneCameraIsMarkedConservative) {
