@@ -20,6 +20,7 @@ if(TANGENT_BUILD_TESTS)
       core/yaml_reader_test.cpp
       core/yaml_writer_test.cpp
       core/parallel_for_test.cpp
+      core/triple_buffer_test.cpp
     LIBS tangent::core)
 
   tangent_add_test(constraints_tests

@@ -1,6 +1,7 @@
 // Nothing on the control path allocates after construction: Kinematics,
 // RowSet::evaluate, AtacomCore::solve, AtacomFilter::step, PolicyRunner and CartesianPolicy::map,
-// each counted around 10,000 calls.
+// each counted around 10,000 calls; and the hand-off of values between threads (TripleBuffer),
+// on both sides.
 //
 // The counter sees every heap allocation, not only operator new: Eigen allocates with malloc, so
 // this binary defines malloc, calloc, realloc, free and the aligned allocators itself, forwarding
@@ -25,6 +26,7 @@
 #include "tangent/constraints/cartesian_policy.hpp"
 #include "tangent/constraints/kinematics.hpp"
 #include "tangent/constraints/policy_runner.hpp"
+#include "tangent/core/triple_buffer.hpp"
 
 namespace {
 std::atomic<long> g_total{0};    // every allocation since the start (the hook is alive)
@@ -435,6 +437,48 @@ TEST(CartesianAllocations, MapAllocatesNothing) {
   report("CartesianPolicy::map, 10,000 calls", during);
   EXPECT_EQ(during, 0);
   EXPECT_EQ(mapped, 9900);
+}
+
+// a value with storage of its own, as a constraint snapshot has: boxes and rows
+struct Snapshot {
+  double capture_time_s = 0;
+  Eigen::VectorXd values;
+  Eigen::MatrixXd rows;
+};
+
+TEST(TripleBufferAllocations, PublishingAndReadingAllocateNothing) {
+  Snapshot initial;
+  initial.values = Eigen::VectorXd::Zero(64);
+  initial.rows = Eigen::MatrixXd::Zero(24, 7);
+  tangent::TripleBuffer<Snapshot> buffer(initial);  // three copies: allocates, once
+  const Eigen::VectorXd source = Eigen::VectorXd::LinSpaced(64, 0, 1);
+  double seen = 0;
+  const long producer = allocationsIn([&] {
+    for (int i = 0; i < 10000; ++i) {
+      Snapshot& slot = buffer.writeSlot();
+      slot.capture_time_s = i;
+      slot.values = source;  // the same size: copied into the slot's storage
+      slot.rows.setConstant(i);
+      buffer.publish();
+    }
+  });
+  const long consumer = allocationsIn([&] {
+    for (int i = 0; i < 10000; ++i) {
+      const Snapshot& s = buffer.latest();
+      seen += s.capture_time_s + s.values[3] + s.rows(2, 2);
+      buffer.writeSlot().capture_time_s = i;  // interleaved, as on two threads
+      buffer.publish();
+    }
+  });
+  g_sink = seen;
+  EXPECT_EQ(producer, 0);
+  EXPECT_EQ(consumer, 0);
+  // and the counter would have seen a slot that grows
+  EXPECT_GT(allocationsIn([&] {
+              buffer.writeSlot().values = Eigen::VectorXd::Zero(128);
+              buffer.publish();
+            }),
+            0);
 }
 
 }  // namespace
