@@ -433,6 +433,31 @@ class SummaryReporter : public benchmark::ConsoleReporter {
   }
 };
 
+// The table of BM_<what>/<input> beside BM_Pcl<what>/<input>: points, both times, their ratio,
+// and the `count` counter of both (clusters, inliers)
+void printPclPairs(const SummaryReporter& reporter, const std::string& what, const char* title, const std::string& count) {
+  bool header = false;
+  for (const char* name : kInputs) {
+    const auto ours = reporter.figures.find("BM_" + what + "/" + name);
+    if (ours == reporter.figures.end()) continue;
+    const auto theirs = reporter.figures.find("BM_Pcl" + what + "/" + name);
+    if (!header) {
+      std::printf("\n  %s\n", title);
+      std::printf("  %-8s %9s %9s %9s %8s %16s\n", "input", "points", "ours ms", "PCL ms", "ours/PCL", (count + " ours/PCL").c_str());
+      header = true;
+    }
+    const auto& o = ours->second;
+    std::printf("  %-8s %9.0f %9.2f", name, o.counters.at("points"), o.time_ms);
+    if (theirs != reporter.figures.end()) {
+      const auto& t = theirs->second;
+      std::printf(" %9.2f %8.3f %9.0f/%.0f\n", t.time_ms, t.time_ms > 0 ? o.time_ms / t.time_ms : 0.0, o.counters.at(count),
+                  t.counters.at(count));
+    } else {
+      std::printf(" %9s\n", "(no PCL)");
+    }
+  }
+}
+
 void printSummary(const SummaryReporter& reporter) {
   const auto find = [&](const std::string& name) -> const SummaryReporter::Figures* {
     auto it = reporter.figures.find(name);
@@ -513,40 +538,10 @@ void printSummary(const SummaryReporter& reporter) {
     else
       std::printf(" %9s\n", "(no PCL)");
   }
-  header = false;
-  for (const char* name : kInputs) {
-    const auto* ours = find(std::string("BM_Cluster/") + name);
-    if (!ours) continue;
-    const auto* theirs = find(std::string("BM_PclCluster/") + name);
-    if (!header) {
-      std::printf("\n  connected components, every fused cloud: ours (2 cm cells) vs PCL (EuclideanClusterExtraction, 2 cm)\n");
-      std::printf("  %-8s %9s %9s %9s %8s %16s\n", "input", "points", "ours ms", "PCL ms", "ours/PCL", "clusters ours/PCL");
-      header = true;
-    }
-    std::printf("  %-8s %9.0f %9.2f", name, ours->counters.at("points"), ours->time_ms);
-    if (theirs)
-      std::printf(" %9.2f %8.3f %9.0f/%.0f\n", theirs->time_ms, theirs->time_ms > 0 ? ours->time_ms / theirs->time_ms : 0.0,
-                  ours->counters.at("clusters"), theirs->counters.at("clusters"));
-    else
-      std::printf(" %9s\n", "(no PCL)");
-  }
-  header = false;
-  for (const char* name : kInputs) {
-    const auto* ours = find(std::string("BM_Plane/") + name);
-    if (!ours) continue;
-    const auto* theirs = find(std::string("BM_PclPlane/") + name);
-    if (!header) {
-      std::printf("\n  table plane, every view's background samples: ours (detectPlane) vs PCL (SACSegmentation, RANSAC)\n");
-      std::printf("  %-8s %9s %9s %9s %8s %15s\n", "input", "points", "ours ms", "PCL ms", "ours/PCL", "inliers ours/PCL");
-      header = true;
-    }
-    std::printf("  %-8s %9.0f %9.2f", name, ours->counters.at("points"), ours->time_ms);
-    if (theirs)
-      std::printf(" %9.2f %8.3f %8.0f/%.0f\n", theirs->time_ms, theirs->time_ms > 0 ? ours->time_ms / theirs->time_ms : 0.0,
-                  ours->counters.at("inliers"), theirs->counters.at("inliers"));
-    else
-      std::printf(" %9s\n", "(no PCL)");
-  }
+  printPclPairs(reporter, "Cluster", "connected components, every fused cloud: ours (2 cm cells) vs PCL (EuclideanClusterExtraction, 2 cm)",
+                "clusters");
+  printPclPairs(reporter, "Plane", "table plane, every view's background samples: ours (detectPlane) vs PCL (SACSegmentation, RANSAC)",
+                "inliers");
 }
 
 
