@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_constraints fuzz_spheres fuzz_robot fuzz_scene fuzz_intrinsics fuzz_calib)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_constraints fuzz_spheres fuzz_robot fuzz_scene fuzz_timestamps fuzz_intrinsics fuzz_calib)
 
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (bash tools/setup.sh installs it)" >&2; exit 1; }
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -36,10 +36,10 @@ for t in "${targets[@]}"; do
   corpus="$build_dir/corpus/$t"
   mkdir -p "$corpus" "$build_dir/artifacts"
   echo "fuzz.sh: $t for ${seconds}s"
-  # only the YAML files are seeds; URDFs and PNGs would only slow the start
+  # only the YAML and CSV files are seeds; URDFs and PNGs would only slow the start
   seed_dir="$build_dir/seeds"
   rm -rf "$seed_dir"; mkdir -p "$seed_dir"
-  for d in "${seeds[@]}"; do cp "$d"/*.yaml "$seed_dir"/ 2>/dev/null || true; done
+  for d in "${seeds[@]}"; do cp "$d"/*.yaml "$d"/*.csv "$seed_dir"/ 2>/dev/null || true; done
   log="$build_dir/$t.log"
   # the fuzzer's own exit status decides (a crash, leak, timeout or sanitizer report is non-zero)
   status=0

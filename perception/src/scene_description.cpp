@@ -1,7 +1,13 @@
 #include "tangent/perception/scene_description.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <filesystem>
+#include <map>
 #include <set>
+#include <sstream>
 
 #include "tangent/calib/camera_io.hpp"
 #include "tangent/core/yaml_reader.hpp"
@@ -140,6 +146,25 @@ Result<SceneDescription> parseSceneDescription(const std::string& text, const st
     scene.frames = *v;
   }
 
+  if (auto stamps = r.optional(*root, "timestamps"); stamps.present()) {
+    if (auto v = r.string(stamps)) {
+      const fs::path relative(*v);
+      if (relative.is_absolute() || std::any_of(relative.begin(), relative.end(), [](const fs::path& part) {
+            return part == "..";
+          }))
+        r.error(stamps, "'" + *v + "' must be a path inside the scene folder");
+      else if (errors.empty()) {  // the rows name cameras and frames: only once they were read
+        scene.timestamps_file = *v;
+        const std::string path = (fs::path(scene.root_dir) / *v).string();
+        auto stamps_s = detail::parseFile(path, [&](const std::string& t, const std::string& f) {
+          return parseTimestamps(t, f, scene);
+        });
+        if (stamps_s) scene.stamps_s = std::move(stamps_s).value();
+        else errors.insert(errors.end(), stamps_s.errors().begin(), stamps_s.errors().end());
+      }
+    }
+  }
+
   if (auto objects = r.optional(*root, "objects"); objects.present()) {
     std::set<long long> ids;
     for (const auto& item : r.items(objects)) {
@@ -184,6 +209,7 @@ std::string writeSceneDescription(const SceneDescription& scene) {
   }
   out.close();
   out.field("frames", yamlList(scene.frames));
+  if (!scene.timestamps_file.empty()) out.field("timestamps", yamlString(scene.timestamps_file));
   if (!scene.objects.empty()) {
     out.open("objects");
     for (const auto& o : scene.objects) {
@@ -196,7 +222,101 @@ std::string writeSceneDescription(const SceneDescription& scene) {
 }
 
 Diagnostics saveSceneDescription(const SceneDescription& scene, const std::string& path) {
+  if (!scene.stamps_s.empty() && !scene.timestamps_file.empty()) {
+    Diagnostics d = detail::writeTextFileAtomic(
+        (fs::path(path).parent_path() / scene.timestamps_file).string(), writeTimestamps(scene));
+    if (!d.empty()) return d;
+  }
   return detail::writeTextFileAtomic(path, writeSceneDescription(scene));
+}
+
+// frame,camera,stamp_s rows: every frame and camera of the scene exactly once, in any order;
+// '#' lines and blank lines are comments
+Result<std::vector<std::vector<double>>> parseTimestamps(const std::string& text, const std::string& filename,
+                                                         const SceneDescription& scene) {
+  Diagnostics errors;
+  const auto error = [&](int line, int column, const char* key, const std::string& what) {
+    errors.push_back({filename, line, column, key, what});
+  };
+  std::map<std::string, std::size_t> frame_of, camera_of;
+  for (std::size_t f = 0; f < scene.frames.size(); ++f) frame_of[scene.frames[f]] = f;
+  for (std::size_t c = 0; c < scene.cameras.size(); ++c) camera_of[scene.cameras[c].model.name] = c;
+  const double unset = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::vector<double>> stamps(scene.frames.size(), std::vector<double>(scene.cameras.size(), unset));
+  std::vector<std::vector<int>> line_of(scene.frames.size(), std::vector<int>(scene.cameras.size(), 0));
+  std::istringstream in(text);
+  std::string row;
+  int line = 0;
+  bool header = false;
+  while (std::getline(in, row)) {
+    ++line;
+    if (!row.empty() && row.back() == '\r') row.pop_back();
+    if (row.find_first_not_of(" \t") == std::string::npos || row[row.find_first_not_of(" \t")] == '#') continue;
+    // the fields and the column (1-based) each starts at
+    std::vector<std::pair<std::string, int>> fields;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = row.find(',', start);
+      std::string field = row.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      const std::size_t a = field.find_first_not_of(" \t"), b = field.find_last_not_of(" \t");
+      fields.push_back({a == std::string::npos ? "" : field.substr(a, b - a + 1), static_cast<int>(start) + 1});
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    if (!header) {
+      header = true;
+      if (fields.size() != 3 || fields[0].first != "frame" || fields[1].first != "camera" || fields[2].first != "stamp_s")
+        error(line, 1, "", "the first row must be the header frame,camera,stamp_s");
+      continue;
+    }
+    if (fields.size() != 3) {
+      error(line, 1, "", "expected 3 fields (frame,camera,stamp_s), got " + std::to_string(fields.size()));
+      continue;
+    }
+    const auto frame = frame_of.find(fields[0].first);
+    const auto camera = camera_of.find(fields[1].first);
+    if (frame == frame_of.end()) error(line, fields[0].second, "frame", "'" + fields[0].first + "' is not in the scene's frames");
+    if (camera == camera_of.end())
+      error(line, fields[1].second, "camera", "'" + fields[1].first + "' is not one of the scene's cameras");
+    double stamp = unset;
+    const std::string& number = fields[2].first;
+    char* end = nullptr;
+    if (!number.empty()) stamp = std::strtod(number.c_str(), &end);
+    if (number.empty() || end != number.c_str() + number.size() || !std::isfinite(stamp)) {
+      error(line, fields[2].second, "stamp_s", "'" + number + "' is not a finite number of seconds");
+      continue;
+    }
+    if (frame == frame_of.end() || camera == camera_of.end()) continue;
+    int& seen = line_of[frame->second][camera->second];
+    if (seen != 0) {
+      error(line, 1, "", "frame " + fields[0].first + ", camera " + fields[1].first + " again (first on line " +
+                             std::to_string(seen) + ")");
+      continue;
+    }
+    seen = line;
+    stamps[frame->second][camera->second] = stamp;
+  }
+  if (!header) error(1, 1, "", "empty: the header frame,camera,stamp_s and a row per frame and camera are required");
+  if (!errors.empty()) return errors;
+  for (std::size_t c = 0; c < scene.cameras.size(); ++c)
+    for (std::size_t f = 0; f < scene.frames.size(); ++f) {
+      if (line_of[f][c] == 0) {
+        error(0, 0, "", "no row for frame " + scene.frames[f] + ", camera " + scene.cameras[c].model.name);
+      } else if (f > 0 && line_of[f - 1][c] != 0 && !(stamps[f][c] > stamps[f - 1][c])) {
+        error(line_of[f][c], 1, "stamp_s", "camera " + scene.cameras[c].model.name + ": frame " + scene.frames[f] +
+                                               " is not after frame " + scene.frames[f - 1] + " (stamps must increase over frames)");
+      }
+    }
+  if (!errors.empty()) return errors;
+  return stamps;
+}
+
+std::string writeTimestamps(const SceneDescription& scene) {
+  std::string out = "# capture times in seconds, per frame and camera (written by tangent)\nframe,camera,stamp_s\n";
+  for (std::size_t f = 0; f < scene.stamps_s.size() && f < scene.frames.size(); ++f)
+    for (std::size_t c = 0; c < scene.stamps_s[f].size() && c < scene.cameras.size(); ++c)
+      out += scene.frames[f] + "," + scene.cameras[c].model.name + "," + detail::yamlNumber(scene.stamps_s[f][c]) + "\n";
+  return out;
 }
 
 }  // namespace tangent::perception

@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include "../common/case_name.hpp"
+#include "../common/paths.hpp"
 
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <random>
+#include <string>
 
 namespace tangent::perception {
 namespace {
@@ -25,6 +28,11 @@ TEST(SceneDescription, ReadsTheSampleWithEveryIntrinsicsSource) {
   EXPECT_EQ(r->cameras[1].model.name, "right");  // the scene's name, not the file's
   EXPECT_DOUBLE_EQ(r->cameras[2].model.T_base_camera.translation().z(), 1.5);
   EXPECT_EQ(r->frames, (std::vector<std::string>{"000000", "000001"}));
+  // the timestamps file: three cameras that are not synchronised
+  EXPECT_EQ(r->timestamps_file, "timestamps.csv");
+  ASSERT_EQ(r->stamps_s.size(), 2u);
+  EXPECT_EQ(r->stamps_s[0], (std::vector<double>{1766221200.0, 1766221200.0041, 1766221199.9987}));
+  EXPECT_EQ(r->stamps_s[1][2], 1766221200.032);
   EXPECT_EQ(r->role(1), ObjectRole::kTarget);
   EXPECT_EQ(r->role(7), ObjectRole::kIgnore);
   EXPECT_EQ(r->role(99), ObjectRole::kObstacle);  // unknown ids are obstacles
@@ -130,6 +138,106 @@ INSTANTIATE_TEST_SUITE_P(Corpus, MalformedScene, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& param_info) {
                            return tangent::testing::caseName(param_info.param.file);
                          });
+
+// two cameras, three frames: the scene the timestamp tests name their rows after
+SceneDescription twoCameraScene() {
+  SceneDescription s;
+  for (const char* name : {"left", "wrist"}) {
+    SceneCamera c;
+    c.model.name = name;
+    c.model.width = 64;
+    c.model.height = 48;
+    c.model.K << 50, 0, 32, 0, 50, 24, 0, 0, 1;
+    s.cameras.push_back(c);
+  }
+  s.frames = {"000000", "000001", "000002"};
+  return s;
+}
+
+TEST(SceneTimestamps, RoundTripThroughTheSceneFolder) {
+  SceneDescription s = twoCameraScene();
+  s.timestamps_file = "timestamps.csv";
+  // the wrist camera 3 ms after the left one, 30 Hz, on a Unix clock
+  for (int f = 0; f < 3; ++f) s.stamps_s.push_back({1766221200.0 + f / 30.0, 1766221200.003 + f / 30.0});
+  const std::string dir = ::testing::TempDir() + "/timestamps_round_trip";
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(saveSceneDescription(s, dir + "/scene.yaml").empty());
+  const auto back = readSceneDescription(dir);
+  ASSERT_TRUE(back) << back.message();
+  EXPECT_EQ(back->timestamps_file, "timestamps.csv");
+  EXPECT_EQ(back->stamps_s, s.stamps_s);  // exactly: shortest round-trip numbers
+  // a scene without the key has no stamps, and writes none
+  const auto plain = parseSceneDescription(writeSceneDescription(twoCameraScene()), dir + "/scene.yaml");
+  ASSERT_TRUE(plain) << plain.message();
+  EXPECT_TRUE(plain->stamps_s.empty());
+  EXPECT_EQ(writeSceneDescription(twoCameraScene()).find("timestamps"), std::string::npos);
+}
+
+TEST(SceneTimestamps, RowsInAnyOrderWithCommentsAndSpaces) {
+  const auto stamps = parseTimestamps(
+      "# recorded by the ingest script\nframe,camera,stamp_s\r\n000001, wrist ,0.5\n000000,left,0\n\n"
+      "000000,wrist,0.01\n000001,left,0.4\n000002,left,0.8\n000002,wrist,0.9\n",
+      "t.csv", twoCameraScene());
+  ASSERT_TRUE(stamps) << stamps.message();
+  EXPECT_EQ(*stamps, (std::vector<std::vector<double>>{{0, 0.01}, {0.4, 0.5}, {0.8, 0.9}}));
+}
+
+struct TimestampCase {
+  const char* name;
+  const char* text;
+  int line, column;
+  const char* key;
+  const char* reason;
+};
+void PrintTo(const TimestampCase& c, std::ostream* os) { *os << c.name; }
+class MalformedTimestamps : public ::testing::TestWithParam<TimestampCase> {};
+
+TEST_P(MalformedTimestamps, ReportLineColumnKeyAndReason) {
+  const TimestampCase& c = GetParam();
+  const auto r = parseTimestamps(c.text, "t.csv", twoCameraScene());
+  ASSERT_FALSE(r) << c.name << " was accepted";
+  const Diagnostic& d = r.errors().front();
+  EXPECT_EQ(d.file, "t.csv");
+  EXPECT_EQ(d.line, c.line) << d.str();
+  EXPECT_EQ(d.column, c.column) << d.str();
+  EXPECT_EQ(d.key, c.key) << d.str();
+  EXPECT_THAT(d.message, HasSubstr(c.reason)) << d.str();
+}
+
+#define ROWS_AFTER_0 "000001,left,1\n000001,wrist,1\n000002,left,2\n000002,wrist,2\n"
+const TimestampCase kTimestampCases[] = {
+    {"empty", "", 1, 1, "", "the header frame,camera,stamp_s"},
+    {"bad_header", "frame,cam,t\n", 1, 1, "", "the first row must be the header"},
+    {"two_fields", "frame,camera,stamp_s\n000000,left\n", 2, 1, "", "expected 3 fields"},
+    {"unknown_camera", "frame,camera,stamp_s\n000000,right,0\n", 2, 8, "camera", "'right' is not one of the scene's cameras"},
+    {"unknown_frame", "frame,camera,stamp_s\n7,left,0\n", 2, 1, "frame", "'7' is not in the scene's frames"},
+    {"nan", "frame,camera,stamp_s\n000000,left,nan\n", 2, 13, "stamp_s", "'nan' is not a finite number"},
+    {"text", "frame,camera,stamp_s\n000000,left,0.5s\n", 2, 13, "stamp_s", "'0.5s' is not a finite number"},
+    {"inf", "frame,camera,stamp_s\n000000,left,inf\n", 2, 13, "stamp_s", "not a finite number"},
+    {"duplicate", "frame,camera,stamp_s\n000000,left,0\n000000,left,0\n", 3, 1, "", "again (first on line 2)"},
+    {"missing", "frame,camera,stamp_s\n000000,left,0\n" ROWS_AFTER_0, 0, 0, "", "no row for frame 000000, camera wrist"},
+    {"not_increasing", "frame,camera,stamp_s\n000000,left,1\n000000,wrist,0\n" ROWS_AFTER_0, 4, 1, "stamp_s",
+     "camera left: frame 000001 is not after frame 000000"},
+};
+#undef ROWS_AFTER_0
+
+INSTANTIATE_TEST_SUITE_P(Cases, MalformedTimestamps, ::testing::ValuesIn(kTimestampCases),
+                         [](const ::testing::TestParamInfo<TimestampCase>& param_info) {
+                           return std::string(param_info.param.name);
+                         });
+
+TEST(SceneTimestamps, TheFileMustBeInsideTheSceneAndReadable) {
+  const std::string dir = ::testing::TempDir() + "/timestamps_bad_path";
+  std::filesystem::create_directories(dir);
+  std::string yaml = writeSceneDescription(twoCameraScene());
+  const auto outside = parseSceneDescription(yaml + "timestamps: ../t.csv\n", dir + "/scene.yaml");
+  ASSERT_FALSE(outside);
+  EXPECT_EQ(outside.errors().front().key, "timestamps");
+  EXPECT_THAT(outside.message(), HasSubstr("inside the scene folder"));
+  const auto missing = parseSceneDescription(yaml + "timestamps: nowhere.csv\n", dir + "/scene.yaml");
+  ASSERT_FALSE(missing);
+  EXPECT_THAT(missing.errors().front().file, HasSubstr("nowhere.csv"));
+}
 
 TEST(SceneDescription, FolderWithoutSceneYamlIsAnError) {
   const auto r = readSceneDescription(::testing::TempDir());

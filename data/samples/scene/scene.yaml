@@ -19,6 +19,7 @@ cameras:
     depth_scale: 0.0002
     T_base_camera: [[1, 0, 0, 0.5], [0, -1, 0, 0], [0, 0, -1, 1.5], [0, 0, 0, 1]]
 frames: ["000000", "000001"]
+timestamps: timestamps.csv       # optional: when each camera captured each frame
 objects:
   - {id: 1, name: apple, role: target}
   - {id: 2, name: mug, role: obstacle, margin: 0.01}

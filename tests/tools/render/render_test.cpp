@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -395,6 +396,33 @@ TEST(RenderScene, WritesTheSceneFolderContract) {
   }
   EXPECT_EQ(truth->findObject(4)->shape, Shape::kMesh);
   ASSERT_TRUE(truth->findObject(4)->mesh);
+}
+
+TEST(RenderScene, AFrameRateWritesTimestamps) {
+  TempDir tmp;
+  RenderSpec spec = smallSpec();
+  spec.frames = {"000000", "000001", "000002"};
+  spec.frame_rate_hz = 30;
+  auto summary = renderScene(spec, tmp / "scene", MaskLayout::kPalette, false);
+  ASSERT_TRUE(summary) << summary.message();
+  EXPECT_NE(std::find(summary->files.begin(), summary->files.end(), "timestamps.csv"), summary->files.end());
+  auto scene = perception::readSceneDescription(tmp / "scene");
+  ASSERT_TRUE(scene) << scene.message();
+  EXPECT_EQ(scene->timestamps_file, "timestamps.csv");
+  ASSERT_EQ(scene->stamps_s.size(), 3u);
+  for (std::size_t f = 0; f < 3; ++f)
+    for (std::size_t c = 0; c < spec.cameras.size(); ++c) EXPECT_EQ(scene->stamps_s[f][c], static_cast<double>(f) / 30);
+  // without a rate: no timestamps
+  spec.frame_rate_hz = 0;
+  ASSERT_TRUE(renderScene(spec, tmp / "plain", MaskLayout::kPalette, false));
+  EXPECT_FALSE(std::filesystem::exists(tmp / "plain" + "/timestamps.csv"));
+  EXPECT_TRUE(perception::readSceneDescription(tmp / "plain")->stamps_s.empty());
+  // and the spec refuses a rate that is not positive
+  const auto bad = parseRenderSpec("format: tangent/render\nversion: 1\nframe_rate: 0\ncameras: []\n", "spec.yaml");
+  ASSERT_FALSE(bad);
+  bool named = false;
+  for (const auto& d : bad.errors()) named |= d.key == "frame_rate" && d.line == 3;
+  EXPECT_TRUE(named) << bad.message();
 }
 
 TEST(RenderTruth, BundledDefaultSceneSeesEveryObject) {

@@ -289,6 +289,11 @@ perception::SceneDescription sceneDescription(const RenderSpec& spec) {
     scene.cameras.push_back(c);
   }
   scene.frames = spec.frames;
+  if (spec.frame_rate_hz > 0) {
+    scene.timestamps_file = "timestamps.csv";
+    for (std::size_t f = 0; f < spec.frames.size(); ++f)
+      scene.stamps_s.push_back(std::vector<double>(spec.cameras.size(), static_cast<double>(f) / spec.frame_rate_hz));
+  }
   for (const auto& o : spec.objects) scene.objects.push_back({o.id, o.name, o.role, o.margin_m});
   return scene;
 }
@@ -423,6 +428,7 @@ Result<RenderSummary> renderScene(const RenderSpec& spec, const std::string& out
                                              writeGroundTruth(spec, summary.views, mesh_files));
   if (!d.empty()) return abandon(d);
   summary.files.push_back("scene.yaml");
+  if (spec.frame_rate_hz > 0) summary.files.push_back("timestamps.csv");
   summary.files.push_back("ground_truth.yaml");
 
   if (fs::exists(out, ec)) {

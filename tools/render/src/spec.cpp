@@ -435,7 +435,8 @@ Result<RenderSpec> parseRenderSpec(const std::string& text, const std::string& f
   if (!root) return errors;
   r.header(*root, kRenderFormat, kRenderVersion);
   detail::checkKeys(r, *root,
-                    {"format", "version", "seed", "frames", "light", "table", "floor", "cameras", "objects", "noise"});
+                    {"format", "version", "seed", "frames", "frame_rate", "light", "table", "floor", "cameras", "objects",
+                     "noise"});
   RenderSpec spec;
   spec.file = filename;
   const std::string base_dir = fs::path(filename).parent_path().string();
@@ -474,6 +475,8 @@ Result<RenderSpec> parseRenderSpec(const std::string& text, const std::string& f
       spec.frames = *v;
     }
   }
+  if (auto f = r.optional(*root, "frame_rate"); f.node.IsDefined())
+    if (auto v = r.positive(f)) spec.frame_rate_hz = *v;
   if (auto l = r.optional(*root, "light"); l.node.IsDefined()) {
     if (auto v = r.vector3(l)) {
       if (!(v->norm() > 0)) {

@@ -47,6 +47,12 @@ struct SceneDescription {
   std::vector<std::string> frames;
   std::vector<SceneObject> objects;
   std::string root_dir;  // folder holding scene.yaml; camera folders are relative to it
+  // Capture times from the optional timestamps file (`timestamps:`, relative to root_dir;
+  // perception/README.md#timestamps): stamps_s[frame][camera] in seconds on the recording's
+  // clock, strictly increasing over `frames` for each camera. Both empty when the scene has none
+  // (all cameras of a frame taken at once, at no particular time).
+  std::string timestamps_file;
+  std::vector<std::vector<double>> stamps_s;
 
   // the declared object, or nullptr (unknown ids are obstacles)
   const SceneObject* findObject(long long id) const;
@@ -61,6 +67,13 @@ Result<SceneDescription> parseSceneDescription(const std::string& text, const st
 // `path` is scene.yaml or the scene folder holding it.
 Result<SceneDescription> readSceneDescription(const std::string& path);
 std::string writeSceneDescription(const SceneDescription& scene);
+// scene.yaml at `path`, and the timestamps file beside it when the scene has stamps
 Diagnostics saveSceneDescription(const SceneDescription& scene, const std::string& path);
+
+// The timestamps file of `scene` (its cameras and frames name the rows): stamps_s[frame][camera],
+// or every problem as FILE:LINE:COLUMN: column: what is wrong.
+Result<std::vector<std::vector<double>>> parseTimestamps(const std::string& text, const std::string& filename,
+                                                         const SceneDescription& scene);
+std::string writeTimestamps(const SceneDescription& scene);
 
 }  // namespace tangent::perception

@@ -88,6 +88,9 @@ struct RenderSpec {
   NoiseModel noise;
   std::uint64_t seed = 0;
   std::vector<std::string> frames{"000000"};
+  // frames per second: the scene gets a timestamps file (frame k at k / frame_rate_hz, every
+  // camera at once); 0: no timestamps
+  double frame_rate_hz = 0.0;
   Eigen::Vector3d light_direction_base = Eigen::Vector3d(0.3, 0.2, 1.0).normalized();  // towards the light
 };
 
