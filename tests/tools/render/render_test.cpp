@@ -14,42 +14,17 @@
 
 #include "tangent/perception/scene_description.hpp"
 #include "tangent/render/render.hpp"
+#include "test_util.hpp"
 
 namespace tangent::render {
 namespace {
 
 namespace fs = std::filesystem;
-
-// a fresh folder per test, removed at the end
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("tangent_render_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string writeFile(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::expectSameFolders;
+using test::filesUnder;
+using test::readBytes;
+using test::TempDir;
+using test::writeFile;
 
 RenderSpec parse(const std::string& text, const std::string& file = "spec.yaml") {
   auto spec = parseRenderSpec(text, file);
@@ -281,20 +256,6 @@ TEST(RenderNoise, ExtrinsicErrorHasTheStatedSize) {
 TEST(RenderNoise, QuantizeRoundsAndDropsOutOfRange) {
   const auto q = quantizeDepth({0.0, 1.2344, 1.2346, 70.0, -1.0}, 0.001);
   EXPECT_EQ(q, (std::vector<std::uint16_t>{0, 1234, 1235, 0, 0}));
-}
-
-std::vector<std::string> filesUnder(const fs::path& root) {
-  std::vector<std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), root).string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-void expectSameFolders(const fs::path& a, const fs::path& b) {
-  const auto files = filesUnder(a);
-  ASSERT_EQ(files, filesUnder(b));
-  for (const auto& f : files) EXPECT_TRUE(readBytes(a / f) == readBytes(b / f)) << f << " differs";
 }
 
 TEST(RenderScene, DeterministicAndSeeded) {
