@@ -1,6 +1,6 @@
 # the synthetic renderer (included from tests/CMakeLists.txt: paths are relative to tests/)
 tangent_add_test(render_tests
-  SOURCES tools/render/render_test.cpp tools/render/geometry_test.cpp
+  SOURCES tools/render/render_test.cpp tools/render/geometry_test.cpp tools/render/motion_test.cpp
   LIBS tangent_render)
 
 # the command line: a tiny scene renders; a bad spec fails with file:line:key and leaves nothing

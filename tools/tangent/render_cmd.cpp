@@ -34,7 +34,9 @@ void addRenderCommand(CLI::App& app) {
                                                                   : render::MaskLayout::kPalette;
     const auto& s = *spec;
     std::cerr << "rendering " << s.cameras.size() << " camera(s) x " << s.frames.size() << " frame(s), "
-              << s.objects.size() << " object(s)\n";
+              << s.objects.size() << " object(s)";
+    if (s.moving()) std::cerr << ", " << s.motions.size() << " moving (pixel counts below: frame 0)";
+    std::cerr << "\n";
     auto summary = render::renderScene(s, options->out, layout, options->force, [](const render::RenderProgress& p) {
       char line[256];
       std::snprintf(line, sizeof line, "[%zu/%zu] %s: %lld object pixels, %.2f s\n", p.camera_index + 1, p.camera_count,

@@ -1,4 +1,5 @@
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "spec_io.hpp"
@@ -33,9 +34,100 @@ std::string materialText(const MaterialModel& m) {
   return out + "}";
 }
 
+std::string pixelsText(const RenderSpec& spec, const std::vector<std::map<long long, long long>>& per_camera,
+                       long long id) {
+  std::string pixels = "{";
+  for (std::size_t c = 0; c < spec.cameras.size(); ++c) {
+    long long count = 0;
+    if (c < per_camera.size())
+      if (const auto it = per_camera[c].find(id); it != per_camera[c].end()) count = it->second;
+    pixels += (c ? ", " : "") + yamlString(spec.cameras[c].model.name) + ": " + std::to_string(count);
+  }
+  return pixels + "}";
+}
+
+// a moving scene's `frames:` list: every frame's time and every object's state, box and pixels
+void writeFrames(YamlOut& out, const RenderSpec& spec, const FrameVisiblePixels& visible) {
+  out.comment("per frame (t = frame index / frame_rate s): true poses, velocities (base frame), boxes and pixels");
+  out.open("frames");
+  // a box changes only when its object moves (a mesh's box is a search, so worth keeping)
+  std::vector<TrueBox> boxes_at_start;
+  for (const auto& o : spec.objects) boxes_at_start.push_back(o.trueBox());
+  for (std::size_t f = 0; f < spec.frames.size(); ++f) {
+    const double t_s = spec.frameTime(f);
+    const std::vector<ObjectState> states = spec.statesAt(t_s);
+    out.item().field("name", yamlString(spec.frames[f])).field("t", yamlNumber(t_s));
+    out.open("objects");
+    for (std::size_t i = 0; i < spec.objects.size(); ++i) {
+      RenderObject placed = spec.objects[i];
+      placed.T_base_object = states[i].T_base_object;
+      const bool still = placed.T_base_object.matrix() == spec.objects[i].T_base_object.matrix();
+      const TrueBox box = still ? boxes_at_start[i] : placed.trueBox();
+      out.item().field("id", std::to_string(placed.id));
+      out.field("T_base_object", yamlMatrix(placed.T_base_object.matrix()));
+      out.field("velocity", yamlVector(states[i].velocity_mps));
+      out.field("angular_velocity", yamlVector(states[i].angular_velocity_radps));
+      out.open("box");
+      out.field("center", yamlVector(box.center_m));
+      out.field("rotation", yamlMatrix(box.R_base_box));
+      out.field("size", yamlVector(box.size_m));
+      out.close();
+      out.field("visible_pixels", pixelsText(spec, f < visible.size() ? visible[f] : std::vector<std::map<long long, long long>>{},
+                                             placed.id));
+      out.close();
+    }
+    out.close();
+    out.close();
+  }
+  out.close();
+}
+
+// one object of a frame of the `frames:` list
+std::optional<TruthObjectState> readFrameObject(YamlReader& r, const YamlNode& n, const GroundTruth& truth) {
+  if (!r.expectMap(n)) return std::nullopt;
+  const std::size_t before = r.errorCount();
+  detail::checkKeys(r, n, {"id", "T_base_object", "velocity", "angular_velocity", "box", "visible_pixels"});
+  TruthObjectState o;
+  const YamlNode id = r.required(n, "id");
+  if (auto v = r.integer(id)) {
+    o.id = *v;
+    if (!truth.findObject(o.id)) r.error(id, "no object with id " + std::to_string(o.id) + " in objects");
+  }
+  if (auto v = r.transform(r.required(n, "T_base_object"))) o.state.T_base_object = *v;
+  if (auto v = r.vector3(r.required(n, "velocity"))) o.state.velocity_mps = *v;
+  if (auto v = r.vector3(r.required(n, "angular_velocity"))) o.state.angular_velocity_radps = *v;
+  const YamlNode box = r.required(n, "box");
+  if (box.node.IsDefined() && r.expectMap(box)) {
+    detail::checkKeys(r, box, {"center", "rotation", "size"});
+    if (auto v = r.vector3(r.required(box, "center"))) o.box.center_m = *v;
+    if (auto v = r.rotation(r.required(box, "rotation"))) o.box.R_base_box = *v;
+    if (auto v = r.vector3(r.required(box, "size"))) o.box.size_m = *v;
+  }
+  const YamlNode pixels = r.required(n, "visible_pixels");
+  if (pixels.node.IsDefined() && r.expectMap(pixels)) {
+    for (const auto& kv : pixels.node) {
+      const std::string camera = kv.first.Scalar();
+      auto count = r.integer({kv.second, childPath(pixels.path, camera), pixels.node.Mark()});
+      if (!truth.findCamera(camera)) {
+        r.errorAt(kv.first.Mark(), childPath(pixels.path, camera), "no camera named '" + camera + "'");
+      } else if (count) {
+        o.visible_pixels[camera] = *count;
+      }
+    }
+  }
+  if (r.errorCount() != before) return std::nullopt;
+  return o;
+}
+
 }  // namespace
 
 const RenderObject* GroundTruth::findObject(long long id) const {
+  for (const auto& o : objects)
+    if (o.id == id) return &o;
+  return nullptr;
+}
+
+const TruthObjectState* TruthFrame::findObject(long long id) const {
   for (const auto& o : objects)
     if (o.id == id) return &o;
   return nullptr;
@@ -48,7 +140,7 @@ const TruthCamera* GroundTruth::findCamera(const std::string& name) const {
 }
 
 std::string writeGroundTruth(const RenderSpec& spec, const std::vector<CleanView>& views,
-                             const std::map<long long, std::string>& mesh_files) {
+                             const std::map<long long, std::string>& mesh_files, const FrameVisiblePixels& visible) {
   YamlOut out;
   out.field("format", kTruthFormat).field("version", std::to_string(kTruthVersion));
   out.comment("the true scene behind scene.yaml: true extrinsics, shapes, poses and boxes (base frame, metres)");
@@ -110,6 +202,7 @@ std::string writeGroundTruth(const RenderSpec& spec, const std::vector<CleanView
     out.close();
   }
   out.close();
+  if (spec.moving()) writeFrames(out, spec, visible);
   return out.str();
 }
 
@@ -119,7 +212,7 @@ Result<GroundTruth> parseGroundTruth(const std::string& text, const std::string&
   auto root = r.parse(text);
   if (!root) return errors;
   r.header(*root, kTruthFormat, kTruthVersion);
-  detail::checkKeys(r, *root, {"format", "version", "frame", "spec", "seed", "table", "cameras", "objects"});
+  detail::checkKeys(r, *root, {"format", "version", "frame", "spec", "seed", "table", "cameras", "objects", "frames"});
   GroundTruth truth;
   truth.file = filename;
   const std::string base_dir = fs::path(filename).parent_path().string();
@@ -159,6 +252,35 @@ Result<GroundTruth> parseGroundTruth(const std::string& text, const std::string&
       }
     }
     truth.objects.push_back(*o);
+  }
+  // a moving scene's frames (optional: static scenes and every file written before motion have none)
+  if (auto frames = r.optional(*root, "frames"); frames.node.IsDefined()) {
+    std::set<std::string> frame_names;
+    for (const auto& item : r.items(frames)) {
+      if (!r.expectMap(item)) continue;
+      detail::checkKeys(r, item, {"name", "t", "objects"});
+      TruthFrame frame;
+      const YamlNode name = r.required(item, "name");
+      if (auto v = r.string(name)) {
+        frame.name = *v;
+        if (!frame_names.insert(frame.name).second) r.error(name, "duplicate frame '" + frame.name + "'");
+      }
+      const YamlNode t = r.required(item, "t");
+      if (auto v = r.nonNegative(t)) {
+        frame.t_s = *v;
+        if (!truth.frames.empty() && !(frame.t_s > truth.frames.back().t_s))
+          r.error(t, "must be after the previous frame's t: " + yamlNumber(truth.frames.back().t_s));
+      }
+      std::set<long long> frame_ids;
+      for (const auto& object : r.items(r.required(item, "objects"))) {
+        auto o = readFrameObject(r, object, truth);
+        if (!o) continue;
+        if (!frame_ids.insert(o->id).second)
+          r.error(r.optional(object, "id"), "duplicate object id " + std::to_string(o->id));
+        frame.objects.push_back(*o);
+      }
+      truth.frames.push_back(frame);
+    }
   }
   if (!errors.empty()) return errors;
   return truth;

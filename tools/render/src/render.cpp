@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "random.hpp"
 #include "tangent/core/yaml_writer.hpp"
@@ -61,7 +62,68 @@ const char* toString(MaskLayout layout) {
   }
 }
 
-CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
+namespace {
+
+// What a camera's pixels see that no object changes: the rays (an iterative undistortion each,
+// for a distorted camera) and where they meet the table or the floor. Computed once per camera and
+// shared by every frame of a moving scene. 33 bytes per pixel: a table hit's normal is a signed
+// base axis, so a code stands for it.
+struct CameraRays {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> directions;  // per pixel, with camera z = 1
+  std::vector<double> background_t;         // per pixel: the table's hit, or else the floor's
+  // 0 nothing; 1..3: the table, normal +x, +y, +z; -1..-3: -x, -y, -z; kFloor: the floor
+  std::vector<std::int8_t> background;
+  static constexpr std::int8_t kFloor = 4;
+
+  Ray ray(std::size_t i) const { return Ray{origin, directions[i]}; }
+  std::optional<Hit> backgroundHit(std::size_t i) const {
+    const std::int8_t code = background[i];
+    if (code == 0) return std::nullopt;
+    if (code == kFloor) return Hit{background_t[i], Eigen::Vector3d::UnitZ()};
+    const Eigen::Vector3d axis = Eigen::Vector3d::Unit(std::abs(code) - 1);
+    return Hit{background_t[i], code > 0 ? axis : Eigen::Vector3d(-axis)};
+  }
+};
+
+CameraRays castRays(const RenderSpec& spec, std::size_t camera_index) {
+  const calib::CameraModel& model = spec.cameras.at(camera_index).model;
+  const std::size_t n = static_cast<std::size_t>(model.width) * model.height;
+  CameraRays out;
+  out.origin = model.T_base_camera.translation();
+  out.directions.resize(n);
+  out.background_t.assign(n, 0.0);
+  out.background.assign(n, 0);
+  const TrueBox table = spec.table.box();
+  const Eigen::Matrix3d R_base_camera = model.T_base_camera.linear();
+  for (int v = 0; v < model.height; ++v) {
+    for (int u = 0; u < model.width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * model.width + u;
+      const Eigen::Vector2d xy = model.undistortNormalized(Eigen::Vector2d(u, v));
+      // direction with camera z = 1: the hit parameter t is the depth along the optical axis
+      const Ray ray{out.origin, R_base_camera * Eigen::Vector3d(xy.x(), xy.y(), 1.0)};
+      out.directions[i] = ray.direction;
+      const Ray table_ray{ray.origin - table.center_m, ray.direction};
+      if (auto hit = intersectBox(table.size_m / 2, table_ray)) {
+        int axis = 0;
+        hit->normal.cwiseAbs().maxCoeff(&axis);
+        out.background_t[i] = hit->t;
+        out.background[i] = static_cast<std::int8_t>(hit->normal[axis] > 0 ? axis + 1 : -(axis + 1));
+      } else if (spec.floor.enabled && ray.direction.z() < 0) {
+        const double t = (spec.floor.height_m - ray.origin.z()) / ray.direction.z();
+        if (t > 0) {
+          out.background_t[i] = t;
+          out.background[i] = CameraRays::kFloor;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// one camera's clean render of `objects` (posed for one frame) against the cached background
+CleanView renderObjects(const RenderSpec& spec, std::size_t camera_index, const std::vector<RenderObject>& objects,
+                        const CameraRays& rays) {
   const calib::CameraModel& model = spec.cameras.at(camera_index).model;
   CleanView view;
   view.width = model.width;
@@ -70,16 +132,13 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
   view.depth_m.assign(n, 0.0);
   view.ids.assign(n, 0);
   view.rgb.assign(3 * n, 0);
-  for (const auto& o : spec.objects) view.visible_pixels[o.id] = 0;
+  for (const auto& o : objects) view.visible_pixels[o.id] = 0;
 
   std::vector<Culled> culled;
-  for (const auto& o : spec.objects) {
+  for (const auto& o : objects) {
     const Eigen::AlignedBox3d local = o.localBounds();
     culled.push_back({&o, o.T_base_object * local.center(), 0.5 * local.sizes().norm() + 1e-9});
   }
-  const TrueBox table = spec.table.box();
-  const Eigen::Matrix3d R_base_camera = model.T_base_camera.linear();
-  const Eigen::Vector3d origin = model.T_base_camera.translation();
   const Eigen::Vector3d light = spec.light_direction_base.normalized();
   const std::array<std::uint8_t, 3> background{25, 25, 30};
 
@@ -92,9 +151,8 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
 
   for (int v = 0; v < view.height; ++v) {
     for (int u = 0; u < view.width; ++u) {
-      const Eigen::Vector2d xy = model.undistortNormalized(Eigen::Vector2d(u, v));
-      // direction with camera z = 1: the hit parameter t is the depth along the optical axis
-      const Ray ray{origin, R_base_camera * Eigen::Vector3d(xy.x(), xy.y(), 1.0)};
+      const std::size_t i = static_cast<std::size_t>(v) * view.width + u;
+      const Ray ray = rays.ray(i);
       // the nearest surface that is not glass: an object, the table or the floor
       std::optional<Hit> best;
       const RenderObject* hit_object = nullptr;
@@ -114,18 +172,15 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
           surface = 1;
         }
       }
-      const Ray table_ray{ray.origin - table.center_m, ray.direction};
-      if (auto hit = intersectBox(table.size_m / 2, table_ray); hit && (!best || hit->t < best->t)) {
-        best = hit;
+      // the table when nearer than every object; the floor only where nothing else is
+      const std::int8_t behind = rays.background[i];
+      if (behind != 0 && behind != CameraRays::kFloor && (!best || rays.background_t[i] < best->t)) {
+        best = rays.backgroundHit(i);
         hit_object = nullptr;
         surface = 2;
-      }
-      if (spec.floor.enabled && !best && ray.direction.z() < 0) {
-        const double t = (spec.floor.height_m - ray.origin.z()) / ray.direction.z();
-        if (t > 0) {
-          best = Hit{t, Eigen::Vector3d::UnitZ()};
-          surface = 3;
-        }
+      } else if (behind == CameraRays::kFloor && !best) {
+        best = rays.backgroundHit(i);
+        surface = 3;
       }
       if (!glass.empty()) {
         glass.erase(std::remove_if(glass.begin(), glass.end(),
@@ -135,7 +190,6 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
           return a.hit.t < b.hit.t || (a.hit.t == b.hit.t && a.object->id < b.object->id);
         });
       }
-      const std::size_t i = static_cast<std::size_t>(v) * view.width + u;
       std::array<std::uint8_t, 3> colour = background;
       double brightness = 1.0;
       if (best) {
@@ -196,6 +250,14 @@ CleanView renderClean(const RenderSpec& spec, std::size_t camera_index) {
     }
   }
   return view;
+}
+
+}  // namespace
+
+CleanView renderClean(const RenderSpec& spec, std::size_t camera_index, std::size_t frame_index) {
+  const CameraRays rays = castRays(spec, camera_index);
+  if (!spec.moving()) return renderObjects(spec, camera_index, spec.objects, rays);
+  return renderObjects(spec, camera_index, spec.objectsAt(spec.frameTime(frame_index)), rays);
 }
 
 std::uint64_t noiseSeed(std::uint64_t spec_seed, std::size_t camera_index, std::size_t frame_index) {
@@ -368,22 +430,43 @@ Result<RenderSummary> renderScene(const RenderSpec& spec, const std::string& out
   };
 
   const auto palette = davisPalette();
+  const std::size_t frame_count = spec.frames.size();
+  // a moving scene places the objects anew for every frame; frames whose poses repeat the
+  // previous frame's (resting after the last keyframe) reuse its render
+  std::vector<std::vector<RenderObject>> placed;
+  std::vector<bool> same_as_previous(frame_count, false);
+  if (spec.moving()) {
+    for (std::size_t f = 0; f < frame_count; ++f) {
+      placed.push_back(spec.objectsAt(spec.frameTime(f)));
+      if (f == 0) continue;
+      bool same = true;
+      for (std::size_t i = 0; i < placed[f].size() && same; ++i)
+        same = placed[f][i].T_base_object.matrix() == placed[f - 1][i].T_base_object.matrix();
+      same_as_previous[f] = same;
+    }
+  }
+  summary.frame_visible_pixels.assign(frame_count, {});
   for (std::size_t c = 0; c < spec.cameras.size(); ++c) {
     const auto start = std::chrono::steady_clock::now();
     const RenderCamera& cam = spec.cameras[c];
     const std::string name = cam.model.name;
-    CleanView view = renderClean(spec, c);
+    const CameraRays rays = castRays(spec, c);
+    CleanView view = renderObjects(spec, c, spec.moving() ? placed[0] : spec.objects, rays);
+    std::optional<CleanView> first;  // frame 0 of a moving scene: the summary's and the truth's top level
+    if (spec.moving()) first = view;
     const int W = view.width, H = view.height;
     const std::size_t n = static_cast<std::size_t>(W) * H;
 
-    PngImage rgb{W, H, PngKind::kRgb8, std::vector<std::uint16_t>(view.rgb.begin(), view.rgb.end()), {}};
-    for (std::size_t f = 0; f < spec.frames.size(); ++f) {
+    for (std::size_t f = 0; f < frame_count; ++f) {
       const std::string& frame = spec.frames[f];
+      if (spec.moving() && f > 0 && !same_as_previous[f]) view = renderObjects(spec, c, placed[f], rays);
+      summary.frame_visible_pixels[f].push_back(view.visible_pixels);
       const auto depth = quantizeDepth(applyNoise(view, spec.noise, noiseSeed(spec.seed, c, f)), cam.depth_scale_m);
       Diagnostics d = write(name + "/depth/" + frame + ".png", PngImage{W, H, PngKind::kGray16, depth, {}});
+      PngImage rgb{W, H, PngKind::kRgb8, std::vector<std::uint16_t>(view.rgb.begin(), view.rgb.end()), {}};
       if (d.empty()) d = write(name + "/rgb/" + frame + ".png", rgb);
       if (!d.empty()) return abandon(d);
-      // the scene is static: every frame has the same masks (SAM2 tracks them unchanged)
+      // a static scene has the same masks in every frame (SAM2 tracks them unchanged)
       if (layout == MaskLayout::kPalette) {
         PngImage mask{W, H, PngKind::kPalette8, std::vector<std::uint16_t>(view.ids.begin(), view.ids.end()), palette};
         d = write(name + "/masks/" + frame + ".png", mask);
@@ -403,12 +486,12 @@ Result<RenderSummary> renderScene(const RenderSpec& spec, const std::string& out
       if (!d.empty()) return abandon(d);
     }
     long long object_pixels = 0;
-    for (const auto& [id, count] : view.visible_pixels) object_pixels += count;
+    for (const auto& [id, count] : (first ? *first : view).visible_pixels) object_pixels += count;
     if (progress) {
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       progress({c, spec.cameras.size(), name, object_pixels, seconds});
     }
-    summary.views.push_back(std::move(view));
+    summary.views.push_back(first ? std::move(*first) : std::move(view));
   }
 
   // meshes beside the ground truth (object frame, scaled), so the truth is self-contained
@@ -425,7 +508,8 @@ Result<RenderSummary> renderScene(const RenderSpec& spec, const std::string& out
   Diagnostics d = perception::saveSceneDescription(sceneDescription(spec), (tmp / "scene.yaml").string());
   if (d.empty())
     d = tangent::detail::writeTextFileAtomic((tmp / "ground_truth.yaml").string(),
-                                             writeGroundTruth(spec, summary.views, mesh_files));
+                                             writeGroundTruth(spec, summary.views, mesh_files,
+                                                              summary.frame_visible_pixels));
   if (!d.empty()) return abandon(d);
   summary.files.push_back("scene.yaml");
   if (spec.frame_rate_hz > 0) summary.files.push_back("timestamps.csv");

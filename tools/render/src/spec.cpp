@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "random.hpp"
 #include "spec_io.hpp"
 #include "tangent/constraints/mesh.hpp"
+#include "tangent/core/yaml_writer.hpp"
 #include "detail/scene_yaml.hpp"  // perception/src: shared with scene.yaml
 #include "tangent/render/render.hpp"
 
@@ -150,9 +152,61 @@ bool readMaterial(YamlReader& r, const YamlNode& n, MaterialModel* material) {
   return true;
 }
 
+// `pose` (standing on the table) or `T_base_object` of map `n`, for an object whose shape is
+// read: an object's own keys, or one of its keyframes
+bool readPlacement(YamlReader& r, const YamlNode& n, const Table* table, const RenderObject& o,
+                   Eigen::Isometry3d* T_base_object) {
+  const std::size_t before = r.errorCount();
+  const YamlNode pose = r.optional(n, "pose");
+  const YamlNode T = r.optional(n, "T_base_object");
+  if (pose.node.IsDefined() && T.node.IsDefined()) {
+    r.error(T, "give either pose (on the table) or T_base_object, not both");
+  } else if (T.node.IsDefined()) {
+    if (auto v = r.transform(T)) *T_base_object = *v;
+  } else if (!table) {
+    r.error(T, "missing required key");
+  } else if (!pose.node.IsDefined()) {
+    r.error(pose, "missing required key (or give T_base_object)");
+  } else if (r.expectMap(pose)) {
+    checkKeys(r, pose, {"x", "y", "yaw", "yaw_deg"});
+    const auto x = r.number(r.required(pose, "x"));
+    const auto y = r.number(r.required(pose, "y"));
+    const YamlNode yaw = r.optional(pose, "yaw"), yaw_deg = r.optional(pose, "yaw_deg");
+    double yaw_rad = 0;
+    if (yaw.node.IsDefined() && yaw_deg.node.IsDefined()) {
+      r.error(yaw_deg, "give either yaw (rad) or yaw_deg, not both");
+    } else if (yaw.node.IsDefined()) {
+      if (auto v = r.number(yaw)) yaw_rad = *v;
+    } else if (yaw_deg.node.IsDefined()) {
+      if (auto v = r.number(yaw_deg)) yaw_rad = *v * M_PI / 180;
+    }
+    if (x && y) {
+      // yaw turns about the vertical, so the lowest point of the shape stays the same
+      const double bottom = o.localBounds().min().z();
+      RenderObject placed = o;
+      placed.T_base_object = Eigen::Translation3d(*x, *y, table->height_m - bottom) *
+                             Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ());
+      // a point on the table, not hanging over its edge
+      const TrueBox box = placed.trueBox();
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3d local((corner & 1 ? 0.5 : -0.5) * box.size_m.x(), (corner & 2 ? 0.5 : -0.5) * box.size_m.y(),
+                                    0);
+        const Eigen::Vector3d p = box.center_m + box.R_base_box * local;
+        if (std::abs(p.x() - table->center_m.x()) > table->size_m.x() / 2 + 1e-9 ||
+            std::abs(p.y() - table->center_m.y()) > table->size_m.y() / 2 + 1e-9) {
+          r.error(pose, "object '" + o.name + "' stands partly off the table");
+          break;
+        }
+      }
+      *T_base_object = placed.T_base_object;
+    }
+  }
+  return r.errorCount() == before;
+}
+
 std::optional<RenderObject> readObject(YamlReader& r, const YamlNode& n, const Table* table,
                                        const std::string& base_dir, std::size_t index,
-                                       const std::vector<const char*>& extra_keys) {
+                                       const std::vector<const char*>& extra_keys, bool placed_by_keyframes) {
   if (!r.expectMap(n)) return std::nullopt;
   const std::size_t before = r.errorCount();
   std::vector<const char*> keys{"id",   "name",  "role", "margin",        "shape", "size", "radius",
@@ -225,48 +279,13 @@ std::optional<RenderObject> readObject(YamlReader& r, const YamlNode& n, const T
       r.error(extra, std::string("not used by a ") + toString(o.shape) + " (remove it)");
   if (r.errorCount() != before) return std::nullopt;
 
-  // the pose: full, or standing on the table
-  const YamlNode pose = r.optional(n, "pose");
-  const YamlNode T = r.optional(n, "T_base_object");
-  if (pose.node.IsDefined() && T.node.IsDefined()) {
-    r.error(T, "give either pose (on the table) or T_base_object, not both");
-  } else if (T.node.IsDefined()) {
-    if (auto v = r.transform(T)) o.T_base_object = *v;
-  } else if (!table) {
-    r.error(T, "missing required key");
-  } else if (!pose.node.IsDefined()) {
-    r.error(pose, "missing required key (or give T_base_object)");
-  } else if (r.expectMap(pose)) {
-    checkKeys(r, pose, {"x", "y", "yaw", "yaw_deg"});
-    const auto x = r.number(r.required(pose, "x"));
-    const auto y = r.number(r.required(pose, "y"));
-    const YamlNode yaw = r.optional(pose, "yaw"), yaw_deg = r.optional(pose, "yaw_deg");
-    double yaw_rad = 0;
-    if (yaw.node.IsDefined() && yaw_deg.node.IsDefined()) {
-      r.error(yaw_deg, "give either yaw (rad) or yaw_deg, not both");
-    } else if (yaw.node.IsDefined()) {
-      if (auto v = r.number(yaw)) yaw_rad = *v;
-    } else if (yaw_deg.node.IsDefined()) {
-      if (auto v = r.number(yaw_deg)) yaw_rad = *v * M_PI / 180;
-    }
-    if (x && y) {
-      // yaw turns about the vertical, so the lowest point of the shape stays the same
-      const double bottom = o.localBounds().min().z();
-      o.T_base_object = Eigen::Translation3d(*x, *y, table->height_m - bottom) *
-                        Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ());
-      // a point on the table, not hanging over its edge
-      const TrueBox box = o.trueBox();
-      for (int corner = 0; corner < 8; ++corner) {
-        const Eigen::Vector3d local((corner & 1 ? 0.5 : -0.5) * box.size_m.x(), (corner & 2 ? 0.5 : -0.5) * box.size_m.y(),
-                                    0);
-        const Eigen::Vector3d p = box.center_m + box.R_base_box * local;
-        if (std::abs(p.x() - table->center_m.x()) > table->size_m.x() / 2 + 1e-9 ||
-            std::abs(p.y() - table->center_m.y()) > table->size_m.y() / 2 + 1e-9) {
-          r.error(pose, "object '" + o.name + "' stands partly off the table");
-          break;
-        }
-      }
-    }
+  // the pose: full, or standing on the table; a keyframed motion gives it as its first keyframe
+  if (placed_by_keyframes) {
+    for (const char* key : {"pose", "T_base_object"})
+      if (auto extra = r.optional(n, key); extra.node.IsDefined())
+        r.error(extra, "the pose at t = 0 is the first keyframe's (motion.keyframes[0]); remove it here");
+  } else {
+    readPlacement(r, n, table, o, &o.T_base_object);
   }
   if (r.errorCount() != before) return std::nullopt;
   return o;
@@ -426,6 +445,56 @@ void readNoise(YamlReader& r, const YamlNode& n, NoiseModel* noise) {
   }
 }
 
+// objects[].motion: constant velocity or keyframes (render.hpp: ObjectMotion); `o` is the object
+// as read, its shape places the keyframes' poses on the table
+bool readMotion(YamlReader& r, const YamlNode& n, const Table* table, double frame_rate_hz, const RenderObject& o,
+                ObjectMotion* motion) {
+  if (!r.expectMap(n)) return false;
+  const std::size_t before = r.errorCount();
+  detail::checkKeys(r, n, {"velocity", "angular_velocity", "keyframes"});
+  if (!(frame_rate_hz > 0)) r.error(n, "a moving object needs frame_rate > 0 (frame f is at t = f / frame_rate)");
+  const YamlNode velocity = r.optional(n, "velocity");
+  const YamlNode angular = r.optional(n, "angular_velocity");
+  const YamlNode keyframes = r.optional(n, "keyframes");
+  ObjectMotion m;
+  if (keyframes.node.IsDefined()) {
+    if (velocity.node.IsDefined() || angular.node.IsDefined())
+      r.error(keyframes, "give either velocity/angular_velocity (constant velocity) or keyframes, not both");
+    const std::vector<YamlNode> items = r.items(keyframes);
+    if (keyframes.node.IsSequence() && items.empty()) r.error(keyframes, "needs at least one keyframe (at t: 0)");
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      const YamlNode& item = items[k];
+      if (!r.expectMap(item)) continue;
+      detail::checkKeys(r, item, table ? std::vector<const char*>{"t", "pose", "T_base_object"}
+                                       : std::vector<const char*>{"t", "T_base_object"});
+      Keyframe key;
+      const YamlNode t = r.required(item, "t");
+      if (auto v = r.number(t)) {
+        if (k == 0 && *v != 0) {
+          r.error(t, "the first keyframe must be at t: 0 (it is the object's pose at the start), got " +
+                         tangent::detail::yamlNumber(*v));
+        } else if (k > 0 && !m.keyframes.empty() && !(*v > m.keyframes.back().t_s)) {
+          r.error(t, "must be after the previous keyframe's t: " + tangent::detail::yamlNumber(m.keyframes.back().t_s) +
+                         " (strictly increasing)");
+        }
+        key.t_s = *v;
+      }
+      const bool placed = detail::readPlacement(r, item, table, o, &key.T_base_object);
+      if (placed) m.keyframes.push_back(key);
+    }
+  } else if (!velocity.node.IsDefined() && !angular.node.IsDefined()) {
+    r.error(n, "needs velocity, angular_velocity or keyframes");
+  } else {
+    if (velocity.node.IsDefined())
+      if (auto v = r.vector3(velocity)) m.velocity_mps = *v;
+    if (angular.node.IsDefined())
+      if (auto v = r.vector3(angular)) m.angular_velocity_radps = *v;
+  }
+  if (r.errorCount() != before) return false;
+  *motion = m;
+  return true;
+}
+
 }  // namespace
 
 Result<RenderSpec> parseRenderSpec(const std::string& text, const std::string& filename) {
@@ -519,9 +588,22 @@ Result<RenderSpec> parseRenderSpec(const std::string& text, const std::string& f
   std::set<long long> ids;
   std::set<std::string> names;
   std::vector<YamlNode> object_nodes;
+  std::map<long long, YamlNode> motion_nodes;  // by object id, where a moving object's errors point
   for (const auto& item : r.items(objects)) {
-    auto o = detail::readObject(r, item, table_ok ? &spec.table : nullptr, base_dir, spec.objects.size());
+    // a keyframed object takes its pose at t = 0 from its first keyframe
+    const YamlNode motion = item.node.IsMap() ? r.optional(item, "motion") : YamlNode{};
+    const bool keyframed =
+        motion.node.IsDefined() && motion.node.IsMap() && r.optional(motion, "keyframes").node.IsDefined();
+    const Table* on_table = table_ok ? &spec.table : nullptr;
+    auto o = detail::readObject(r, item, on_table, base_dir, spec.objects.size(), {"motion"}, keyframed);
     if (!o) continue;
+    if (motion.node.IsDefined()) {
+      ObjectMotion m;
+      if (!readMotion(r, motion, on_table, spec.frame_rate_hz, *o, &m)) continue;
+      if (keyframed) o->T_base_object = m.keyframes.front().T_base_object;
+      spec.motions[o->id] = m;
+      motion_nodes[o->id] = motion;
+    }
     if (!ids.insert(o->id).second) r.error(r.optional(item, "id"), "duplicate object id " + std::to_string(o->id));
     if (!names.insert(o->name).second) r.error(r.optional(item, "name"), "duplicate object name '" + o->name + "'");
     // objects must not interpenetrate (their true boxes are compared: conservative for round shapes)
@@ -536,6 +618,34 @@ Result<RenderSpec> parseRenderSpec(const std::string& text, const std::string& f
     }
     spec.objects.push_back(*o);
     object_nodes.push_back(item);
+  }
+  // moving objects must not pass through others either: the same test at every frame's time, once
+  // per pair (static pairs were checked above)
+  if (spec.moving() && errors.empty()) {
+    const std::size_t n = spec.objects.size();
+    std::vector<TrueBox> boxes_at_start(n);
+    for (std::size_t i = 0; i < n; ++i) boxes_at_start[i] = spec.objects[i].trueBox();
+    std::set<std::pair<std::size_t, std::size_t>> reported;
+    for (std::size_t f = 1; f < spec.frames.size(); ++f) {
+      const double t_s = spec.frameTime(f);
+      const std::vector<RenderObject> placed = spec.objectsAt(t_s);
+      std::vector<TrueBox> boxes(n);
+      for (std::size_t i = 0; i < n; ++i)
+        boxes[i] = spec.motions.count(placed[i].id) ? placed[i].trueBox() : boxes_at_start[i];
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!spec.motions.count(placed[i].id)) continue;
+        TrueBox shrunk = boxes[i];
+        shrunk.size_m -= Eigen::Vector3d::Constant(1e-6);
+        for (std::size_t j = 0; j < n; ++j) {
+          if (j == i || (spec.motions.count(placed[j].id) && j < i)) continue;  // a moving pair once
+          if (reported.count({std::min(i, j), std::max(i, j)}) || !boxesOverlap(shrunk, boxes[j])) continue;
+          reported.insert({std::min(i, j), std::max(i, j)});
+          r.error(motion_nodes.at(placed[i].id), "object '" + placed[i].name + "' overlaps object '" + placed[j].name +
+                                                     "' at t = " + tangent::detail::yamlNumber(t_s) + " s (frame " +
+                                                     spec.frames[f] + ")");
+        }
+      }
+    }
   }
   // the extrinsic errors are drawn once per camera from the spec's seed
   for (std::size_t i = 0; i < spec.cameras.size(); ++i)

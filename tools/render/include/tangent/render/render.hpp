@@ -79,6 +79,37 @@ struct RenderCamera {
   Eigen::Isometry3d T_base_camera_written = Eigen::Isometry3d::Identity();  // what scene.yaml says
 };
 
+// Where an object is at a time t (seconds since frame 0) and how fast it goes there, base frame.
+struct ObjectState {
+  Eigen::Isometry3d T_base_object = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();            // of the object's origin
+  Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();  // about the object's origin
+};
+
+struct Keyframe {
+  double t_s = 0.0;
+  Eigen::Isometry3d T_base_object = Eigen::Isometry3d::Identity();
+};
+
+// How an object moves (objects[].motion of the spec), one of:
+//   constant velocity (keyframes empty): from the object's pose at t = 0, the origin moves by
+//     velocity_mps t and the rotation turns by exp([angular_velocity_radps] t) on the left (a
+//     base-frame angular velocity about the object's own origin);
+//   keyframes (first at t = 0, strictly increasing): between keyframes i and i + 1 the origin
+//     moves linearly and the rotation slerps (the shorter way), so both velocities are constant
+//     on [t_i, t_i+1) in the base frame; after the last keyframe the object rests there. At a
+//     keyframe's time the pose is exactly the keyframe's and the velocities are those of the
+//     segment it starts.
+struct ObjectMotion {
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();
+  std::vector<Keyframe> keyframes;
+
+  // T_base_object_start: the object's pose at t = 0 (the first keyframe's, with keyframes);
+  // t = 0 gives exactly that pose, so frame 0 renders as the static scene would
+  ObjectState stateAt(const Eigen::Isometry3d& T_base_object_start, double t_s) const;
+};
+
 struct RenderSpec {
   std::string file;  // the spec's path (mesh paths are relative to its folder)
   Table table;
@@ -92,6 +123,18 @@ struct RenderSpec {
   // camera at once); 0: no timestamps
   double frame_rate_hz = 0.0;
   Eigen::Vector3d light_direction_base = Eigen::Vector3d(0.3, 0.2, 1.0).normalized();  // towards the light
+  // by object id; objects without an entry stand still. Any entry makes the scene a moving one
+  // (needs frame_rate_hz > 0): every frame is rendered at its own time and ground_truth.yaml gets
+  // the per-frame states.
+  std::map<long long, ObjectMotion> motions;
+
+  bool moving() const { return !motions.empty(); }
+  // frame f (index into frames) is at t = f / frame_rate_hz (0 without a frame rate)
+  double frameTime(std::size_t frame_index) const;
+  // every object's state at t (objects order); static objects keep their pose with zero velocity
+  std::vector<ObjectState> statesAt(double t_s) const;
+  // the objects placed at t (objects order), ready to ray-cast
+  std::vector<RenderObject> objectsAt(double t_s) const;
 };
 
 // Errors are FILE:LINE:COLUMN: key.path: what is wrong (every problem found, in one pass).
@@ -110,7 +153,8 @@ struct CleanView {
   std::vector<std::uint8_t> rgb;         // shaded colour, 3 bytes per pixel
   std::map<long long, long long> visible_pixels;  // per object id (every object has an entry)
 };
-CleanView renderClean(const RenderSpec& spec, std::size_t camera_index);
+// One camera's noise-free render of frame `frame_index` (objects placed at its time).
+CleanView renderClean(const RenderSpec& spec, std::size_t camera_index, std::size_t frame_index = 0);
 
 // The noisy depth of one frame, in metres (0 = no measurement), deterministic for the seed.
 std::vector<double> applyNoise(const CleanView& clean, const NoiseModel& noise, std::uint64_t seed);
@@ -119,7 +163,7 @@ std::vector<std::uint16_t> quantizeDepth(const std::vector<double>& depth_m, dou
 // the seed of camera `camera_index` at frame `frame_index` (distinct streams, stable)
 std::uint64_t noiseSeed(std::uint64_t spec_seed, std::size_t camera_index, std::size_t frame_index);
 // the seed of a camera's material effects (rim returns, dark returns, specular pixels): fixed per
-// camera, the same in every frame (the scene is static), distinct from every noise stream
+// camera and pixel, the same in every frame (of a moving scene too), distinct from every noise stream
 std::uint64_t materialSeed(std::uint64_t spec_seed, std::size_t camera_index);
 // the written (perturbed) extrinsic of a camera: true pose * error, drawn from the seed
 Eigen::Isometry3d perturbExtrinsic(const Eigen::Isometry3d& T_base_camera_true, const NoiseModel& noise,
@@ -135,16 +179,36 @@ struct TruthCamera {
   Eigen::Isometry3d T_base_camera_written = Eigen::Isometry3d::Identity();  // as in scene.yaml
   std::map<long long, long long> visible_pixels;                            // per object id
 };
+// one object in one frame of a moving scene
+struct TruthObjectState {
+  long long id = 0;
+  ObjectState state;  // true pose and velocities at the frame's time
+  TrueBox box;        // the true oriented box at that pose
+  std::map<std::string, long long> visible_pixels;  // per camera name
+};
+struct TruthFrame {
+  std::string name;
+  double t_s = 0.0;
+  std::vector<TruthObjectState> objects;  // every object, in the order of GroundTruth::objects
+  const TruthObjectState* findObject(long long id) const;
+};
+// per frame and camera, the mask pixels of each object id
+using FrameVisiblePixels = std::vector<std::vector<std::map<long long, long long>>>;  // [frame][camera]
+
 struct GroundTruth {
   std::string file;
   Table table;
   std::vector<TruthCamera> cameras;
-  std::vector<RenderObject> objects;  // shapes and true poses (meshes loaded)
+  std::vector<RenderObject> objects;  // shapes and true poses (meshes loaded); frame 0 of a moving scene
+  // moving scenes: every frame, frame 0 included; empty for static scenes (every frame is frame 0)
+  std::vector<TruthFrame> frames;
   const RenderObject* findObject(long long id) const;
   const TruthCamera* findCamera(const std::string& name) const;
 };
+// `visible` ([frame][camera]) is used for moving specs only: their per-frame list
 std::string writeGroundTruth(const RenderSpec& spec, const std::vector<CleanView>& views,
-                             const std::map<long long, std::string>& mesh_files);
+                             const std::map<long long, std::string>& mesh_files,
+                             const FrameVisiblePixels& visible = {});
 Result<GroundTruth> parseGroundTruth(const std::string& text, const std::string& filename);
 // `path` is ground_truth.yaml or the rendered folder holding it
 Result<GroundTruth> readGroundTruth(const std::string& path);
@@ -165,7 +229,8 @@ struct RenderProgress {
 };
 
 struct RenderSummary {
-  std::vector<CleanView> views;  // clean renders, one per camera
+  std::vector<CleanView> views;  // clean renders of frame 0, one per camera
+  FrameVisiblePixels frame_visible_pixels;  // [frame][camera]: per object id, every frame
   std::vector<std::string> files;  // written, relative to the output folder
 };
 
