@@ -54,6 +54,8 @@ add_test(NAME cli.validate_scenes COMMAND ${TANGENT_BIN} validate
   ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_3cam/ground_truth.yaml ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_small/ground_truth.yaml
   ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_glass_4cam ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_glass_4cam.render.yaml
   ${PROJECT_SOURCE_DIR}/data/scenes/tabletop_glass_4cam/ground_truth.yaml
+  ${PROJECT_SOURCE_DIR}/data/scenes/moving_box ${PROJECT_SOURCE_DIR}/data/scenes/moving_box.render.yaml
+  ${PROJECT_SOURCE_DIR}/data/scenes/moving_box/ground_truth.yaml
   ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenes/tabletop_3cam.yaml ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenes/tabletop_small.yaml
   ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenes/tabletop_glass_4cam.yaml)
 set_tests_properties(cli.validate_scenes PROPERTIES PASS_REGULAR_EXPRESSION "^ok\n$")

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "tangent/perception/scene_description.hpp"
 #include "tangent/render/render.hpp"
 #include "test_util.hpp"
 
@@ -457,6 +458,33 @@ INSTANTIATE_TEST_SUITE_P(
                   "  - {id: 2, name: b, shape: sphere, radius: 0.05, pose: {x: 0.7, y: 0}, motion: {velocity: [-0.1, 0, 0]}}\n",
                   "dir/bad.yaml:10:81: objects[0].motion: object 'a' overlaps object 'b' at t = 1.6 s (frame 000016)"}),
     [](const ::testing::TestParamInfo<BadMotion>& param) { return std::string(param.param.name); });
+
+TEST(RenderMotion, BundledMovingBoxSlidesTowardsTheBase) {
+  const std::string dir = std::string(TANGENT_SOURCE_DIR) + "/data/scenes/moving_box";
+  auto truth = readGroundTruth(dir);
+  ASSERT_TRUE(truth) << truth.message();
+  auto scene = perception::readSceneDescription(dir);
+  ASSERT_TRUE(scene) << scene.message();
+  ASSERT_EQ(truth->frames.size(), scene->frames.size());
+  ASSERT_GE(truth->frames.size(), 10u);
+  const TruthObjectState& start = stateOf(truth->frames.front(), 1);
+  const TruthObjectState& end = stateOf(truth->frames.back(), 1);
+  // towards the robot base (the origin), at 0.2-0.3 m/s, on the table the whole way
+  const double speed_mps = -start.state.velocity_mps.x();
+  EXPECT_GE(speed_mps, 0.2);
+  EXPECT_LE(speed_mps, 0.3);
+  EXPECT_LT(end.state.T_base_object.translation().norm(), start.state.T_base_object.translation().norm() - 0.25);
+  for (std::size_t f = 0; f < truth->frames.size(); ++f) {
+    const TruthFrame& frame = truth->frames[f];
+    EXPECT_EQ(frame.name, scene->frames[f]);
+    EXPECT_EQ(frame.t_s, scene->stamps_s[f][0]);  // the truth's times are the timestamps'
+    const TruthObjectState& box = stateOf(frame, 1);
+    EXPECT_NEAR(box.box.center_m.x(), start.box.center_m.x() - speed_mps * frame.t_s, 1e-12);
+    EXPECT_LT(std::abs(box.box.center_m.x() - truth->table.center_m.x()) + box.box.size_m.x() / 2,
+              truth->table.size_m.x() / 2);
+    for (const auto& c : truth->cameras) EXPECT_GT(box.visible_pixels.at(c.name), 500) << c.name << " " << frame.name;
+  }
+}
 
 TEST(RenderMotion, NeedsAFrameRate) {
   const std::string spec =

@@ -274,7 +274,7 @@ TEST(RenderScene, DeterministicAndSeeded) {
 TEST(RenderScene, BundledScenesAreUpToDate) {
   // the committed renders must be what this renderer makes of their specs
   TempDir tmp;
-  for (const std::string name : {"tabletop_small", "tabletop_3cam", "tabletop_glass_4cam"}) {
+  for (const std::string name : {"tabletop_small", "tabletop_3cam", "tabletop_glass_4cam", "moving_box"}) {
     const std::string dir = std::string(TANGENT_SOURCE_DIR) + "/data/scenes/";
     auto spec = readRenderSpec(dir + name + ".render.yaml");
     ASSERT_TRUE(spec) << spec.message();
