@@ -64,6 +64,7 @@ endif()
 add_subdirectory(constraints)
 add_subdirectory(calib)
 add_subdirectory(perception)
+add_subdirectory(live)
 add_subdirectory(tools)
 
 if(TANGENT_BUILD_TESTS OR TANGENT_BUILD_BENCHMARKS OR TANGENT_BUILD_FUZZERS)

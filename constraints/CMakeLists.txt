@@ -16,6 +16,7 @@ tangent_add_library(constraints
     src/kinematics.cpp
     src/atacom.cpp
     src/rows.cpp
+    src/snapshot.cpp
     src/atacom_filter.cpp
     src/filter_config.cpp
     src/cartesian_policy.cpp

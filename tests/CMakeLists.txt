@@ -35,12 +35,17 @@ if(TANGENT_BUILD_TESTS)
       constraints/sphere_fitter_test.cpp
       constraints/atacom_test.cpp
       constraints/rows_test.cpp
+      constraints/snapshot_test.cpp
       constraints/atacom_filter_test.cpp
       constraints/filter_config_test.cpp
       constraints/cartesian_policy_test.cpp
       constraints/policy_runner_test.cpp
       constraints/srdf_test.cpp
     LIBS tangent::constraints tangent::robot_tools urdfdom::urdfdom_model orocos-kdl)
+
+  tangent_add_test(live_tests
+    SOURCES live/tracker_test.cpp live/live_perception_test.cpp
+    LIBS tangent::live)
 
   # its own binary: it defines malloc & co. to count every heap allocation (or, under a sanitizer,
   # installs the sanitizer's allocation hook)

@@ -68,6 +68,15 @@ FilterStep AtacomFilter::reject(Eigen::Ref<Eigen::VectorXd> dq_safe) {
   return out;
 }
 
+SnapshotProblem AtacomFilter::setSnapshot(const ConstraintSnapshot& snapshot, int* bad_slot) {
+  if (!std::isfinite(snapshot.capture_time_s)) return SnapshotProblem::kNotFinite;
+  const SnapshotProblem problem = rows_.setLiveBoxes(snapshot.boxes, bad_slot);
+  if (problem != SnapshotProblem::kOk) return problem;
+  has_snapshot_ = true;
+  capture_time_s_ = snapshot.capture_time_s;
+  return SnapshotProblem::kOk;
+}
+
 FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq_policy,
                               const StepTimes& times, Eigen::Ref<Eigen::VectorXd> dq_safe) {
   FilterStep out;
@@ -82,8 +91,28 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
   // brake ramp toward zero within the deceleration limit, and still goes through the filter so
   // the constraints keep holding while stopping
   const double action_age = now - action_time, state_age = now - state_time;
-  const bool stale = action_age > config_.stale_after_s || state_age > config_.stale_after_s ||
-                     action_age < -kFutureTolerance_s || state_age < -kFutureTolerance_s;
+  auto tooOld = [&](double age, double limit) { return age > limit || age < -kFutureTolerance_s; };
+  if (tooOld(action_age, config_.stale_after_s)) out.stale_inputs |= kStaleAction;
+  if (tooOld(state_age, config_.stale_after_s)) out.stale_inputs |= kStaleState;
+  if (rows_.liveCapacity() > 0) {
+    // constraints/README.md#live-boxes-and-stale-perception: trusted up to perception_trust_s
+    // (boxes moved along their velocities), then grown by the furthest an object can have moved
+    // since; the growth stops at the brake age, so that a dead camera leaves the arm braked
+    // rather than pushed around by an ever larger box
+    const double age = has_snapshot_ ? now - capture_time_s_ : std::numeric_limits<double>::infinity();
+    if (!has_snapshot_ || tooOld(age, config_.perception_brake_s)) out.stale_inputs |= kStalePerception;
+    const double a = has_snapshot_ ? std::clamp(age, 0.0, config_.perception_brake_s) : 0.0;
+    LiveTiming timing;
+    timing.extrapolate_s = std::min(a, config_.perception_trust_s);
+    timing.inflation_m = config_.object_speed_max_mps * std::max(0.0, a - config_.perception_trust_s);
+    timing.inflation_rate_mps =
+        age > config_.perception_trust_s && age <= config_.perception_brake_s ? config_.object_speed_max_mps : 0.0;
+    timing.drift = age <= config_.perception_trust_s;
+    rows_.setLiveTiming(timing);
+    out.perception_age_s = age;
+    out.perception_inflation_m = timing.inflation_m;
+  }
+  const bool stale = out.stale_inputs != 0;
   if (stale) {
     for (int j = 0; j < n; ++j) {
       const double step = config_.a_max[j] * config_.dt_s;

@@ -60,6 +60,23 @@ Result<FilterFile> parseFilterFile(const std::string& text, const std::string& f
   }
   if (auto n = r.optional(*root, "stale_after"); n.present())
     if (auto v = r.positive(n)) f.filter.stale_after_s = *v;
+  if (auto pm = r.optional(*root, "perception"); pm.present() && r.expectMap(pm)) {
+    // live mode (constraints/README.md#live-boxes-and-stale-perception)
+    for (const auto& item : pm.node) {
+      const std::string key = item.first.as<std::string>("");
+      if (key != "trust_age" && key != "brake_age" && key != "object_speed_max")
+        r.error(r.optional(pm, key.c_str()), "unknown key (trust_age, brake_age or object_speed_max)");
+    }
+    if (auto n = r.optional(pm, "trust_age"); n.present())
+      if (auto v = r.positive(n)) f.filter.perception_trust_s = *v;
+    const YamlNode brake = r.optional(pm, "brake_age");
+    if (brake.present())
+      if (auto v = r.positive(brake)) f.filter.perception_brake_s = *v;
+    if (!(f.filter.perception_brake_s > f.filter.perception_trust_s))
+      r.error(brake.present() ? brake : pm, "brake_age must be > trust_age");
+    if (auto n = r.optional(pm, "object_speed_max"); n.present())
+      if (auto v = r.nonNegative(n)) f.filter.object_speed_max_mps = *v;
+  }
   if (auto n = r.optional(*root, "velocity_scale"); n.present())
     if (auto v = r.positive(n)) f.velocity_scale = *v;
   if (auto n = r.optional(*root, "deceleration"); n.present())
@@ -184,6 +201,14 @@ Diagnostics validate(const FilterConfig& c, int dof) {
   if (!(std::isfinite(c.guard_curvature) && c.guard_curvature >= 0))
     fail("guard_curvature", "must be finite and >= 0, got " + number(c.guard_curvature));
   positive("stale_after_s", c.stale_after_s);
+  positive("perception_trust_s", c.perception_trust_s);
+  // relative to a valid trust age only, so that one broken field gives one diagnostic
+  const bool trust_ok = std::isfinite(c.perception_trust_s) && c.perception_trust_s > 0;
+  if (!(std::isfinite(c.perception_brake_s) && (!trust_ok || c.perception_brake_s > c.perception_trust_s)))
+    fail("perception_brake_s", "must be finite and > perception_trust_s (" + number(c.perception_trust_s) + "), got " +
+                                   number(c.perception_brake_s));
+  if (!(std::isfinite(c.object_speed_max_mps) && c.object_speed_max_mps >= 0))
+    fail("object_speed_max_mps", "must be finite and >= 0, got " + number(c.object_speed_max_mps));
   auto perJoint = [&](const char* key, const Eigen::VectorXd& v, const char* unit) {
     if (v.size() == 0) return;
     if (v.size() != dof) {

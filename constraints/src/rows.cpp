@@ -1,5 +1,7 @@
 #include "tangent/constraints/rows.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -102,6 +104,13 @@ Result<RowSet> RowSet::build(const RobotModel& model, const SphereCover& cover, 
     for (std::size_t s = 0; s < rs.scene_spheres_.size(); ++s) sceneRow(RowType::kPlane, s, plane.name);
   for (const auto& box : scene.boxes)
     for (std::size_t s = 0; s < rs.scene_spheres_.size(); ++s) sceneRow(RowType::kBox, s, box.name);
+  if (options.live_boxes < 0) return Diagnostics{{"", 0, 0, "live_boxes", "must be >= 0"}};
+  rs.live_.assign(static_cast<std::size_t>(options.live_boxes), LiveBox{});
+  for (int slot = 0; slot < options.live_boxes; ++slot)
+    for (std::size_t s = 0; s < rs.scene_spheres_.size(); ++s) {
+      sceneRow(RowType::kBox, s, "live slot " + std::to_string(slot));
+      rs.info_.back().slot = slot;
+    }
   // self-collision: every sphere pair of each listed link pair
   for (const auto& [a, b] : options.self_collision_pairs) {
     const int la = model.linkIndex(a), lb = model.linkIndex(b);
@@ -144,6 +153,18 @@ Result<RowSet> RowSet::build(const RobotModel& model, const SphereCover& cover, 
   return rs;
 }
 
+SnapshotProblem RowSet::setLiveBoxes(const std::vector<LiveBox>& boxes, int* bad_slot) {
+  if (boxes.size() != live_.size()) return SnapshotProblem::kCapacity;
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    if (const SnapshotProblem p = check(boxes[i]); p != SnapshotProblem::kOk) {
+      if (bad_slot) *bad_slot = static_cast<int>(i);
+      return p;
+    }
+  // element-wise: the vectors have the same size, so nothing is reallocated
+  for (std::size_t i = 0; i < boxes.size(); ++i) live_[i] = boxes[i];
+  return SnapshotProblem::kOk;
+}
+
 std::string RowSet::describe(int row) const {
   if (row < 0 || row >= rows()) return "row " + std::to_string(row) + " (none)";
   const RowInfo& r = info_[static_cast<std::size_t>(row)];
@@ -154,6 +175,14 @@ std::string RowSet::describe(int row) const {
       return "self_collision " + sphere(r.link, r.sphere) + " / " + sphere(r.other_link, r.other_sphere);
     case RowType::kLinkPoint: return "link_point " + r.object + " (" + linkName(r.link) + ")";
     case RowType::kWorkspace: return r.object + ": " + sphere(r.link, r.sphere);  // "workspace -x: ..."
+    case RowType::kBox:
+      if (r.slot >= 0) {  // "box id 7 (live slot 2): ...", or "box (live slot 2, empty): ..."
+        const LiveBox& b = live_[static_cast<std::size_t>(r.slot)];
+        const std::string slot = "live slot " + std::to_string(r.slot);
+        return (b.active ? "box id " + std::to_string(b.id) + " (" + slot + ")" : "box (" + slot + ", empty)") + ": " +
+               sphere(r.link, r.sphere);
+      }
+      return "box " + r.object + ": " + sphere(r.link, r.sphere);
     default: return std::string(toString(r.type)) + " " + r.object + ": " + sphere(r.link, r.sphere);
   }
 }
@@ -210,6 +239,30 @@ void RowSet::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eig
       J.row(row).noalias() = -grad.transpose() * J_x_[static_cast<std::size_t>(s)];
       // moving box: dk/dt = ∇sd . (v + ω × (x - c)) (constraints/README.md#oriented-boxes)
       psi[row] = grad.dot(box.velocity_mps + box.angular_velocity_radps.cross(x - box.center_m));
+      ++row;
+    }
+  }
+  // live boxes (constraints/README.md#live-boxes-and-stale-perception): each placed where its velocity
+  // takes it in timing_.extrapolate_s, its clearance grown by timing_.inflation_m
+  for (const auto& box : live_) {
+    if (!box.active) {
+      for (std::size_t s = 0; s < scene_spheres_.size(); ++s) k[row++] = kOffRow;  // J, ψ stay 0
+      continue;
+    }
+    const double t = timing_.extrapolate_s;
+    const Eigen::Vector3d center = box.center_m + t * box.velocity_mps;
+    Eigen::Matrix3d R = box.R_base_box;
+    const double w = box.angular_velocity_radps.norm();
+    if (t != 0 && w > 0) R = Eigen::AngleAxisd(w * t, box.angular_velocity_radps / w).toRotationMatrix() * R;
+    for (int s : scene_spheres_) {
+      const auto& sp = spheres_[static_cast<std::size_t>(s)];
+      const auto& x = x_[static_cast<std::size_t>(s)];
+      Eigen::Vector3d grad;
+      const double sd = boxSignedDistance(x, center, R, box.size_m, &grad);
+      k[row] = sp.radius_m + margin + timing_.inflation_m - sd;
+      J.row(row).noalias() = -grad.transpose() * J_x_[static_cast<std::size_t>(s)];
+      psi[row] = timing_.inflation_rate_mps;
+      if (timing_.drift) psi[row] += grad.dot(box.velocity_mps + box.angular_velocity_radps.cross(x - center));
       ++row;
     }
   }

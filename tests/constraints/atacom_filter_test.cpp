@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "../common/scenarios.hpp"
@@ -430,6 +431,176 @@ TEST(AtacomFilter, CreateFillsEmptyVectorsAndNamesAWrongField) {
   ASSERT_FALSE(many.ok());
   EXPECT_EQ(many.errors().size(), 3u) << many.message();
   EXPECT_THAT(many.message(), ::testing::HasSubstr("a_max: has 8 entries, the robot has 7 joints"));
+}
+
+}  // namespace
+}  // namespace tangent::constraints
+
+namespace tangent::constraints {
+namespace {
+
+using namespace tangent::testing;
+
+// FR3 in live mode: the table and workspace from the file, two live box slots, no clearance
+// margin (the guarantee is checked tight), at `rate_hz`
+struct Live {
+  Robot robot = loadBundled("fr3");
+  ConstraintSet scene = [] {
+    ConstraintSet s;
+    s.workspace = Workspace{Eigen::Vector3d(-0.6, -0.9, -0.2), Eigen::Vector3d(1.1, 0.9, 1.4)};
+    s.planes.push_back({"table", Eigen::Vector3d::UnitZ(), 0.0});
+    return s;
+  }();
+  FilterConfig config;
+  AtacomFilter filter;
+  explicit Live(double rate_hz = 60, double object_speed_max_mps = 0.5)
+      : config(makeConfig(readFilterFile(std::string(TANGENT_SOURCE_DIR) + "/data/filters/pick_fr3.yaml").value(),
+                          robot.model, rate_hz)),
+        filter(make(object_speed_max_mps)) {}
+  AtacomFilter make(double object_speed_max_mps) {
+    RowSetOptions o;
+    o.scene_links = *robot.config.scene_links;
+    o.live_boxes = 2;
+    config.object_speed_max_mps = object_speed_max_mps;
+    return AtacomFilter::create(RowSet::build(robot.model, robot.cover, scene, o).value(), config).value();
+  }
+};
+
+StepTimes at(double now) { return StepTimes{now, now, now}; }
+
+LiveBox cube(const Eigen::Vector3d& center, const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero()) {
+  LiveBox b;
+  b.active = true;
+  b.id = 3;
+  b.center_m = center;
+  b.size_m = Eigen::Vector3d::Constant(0.1);
+  b.velocity_mps = velocity;
+  return b;
+}
+
+const Eigen::VectorXd kHome = (Eigen::VectorXd(7) << 0, -0.3, 0, -2.2, 0, 2.0, 0.8).finished();
+
+TEST(LiveFilter, BeforeTheFirstSnapshotItBrakes) {
+  Live s;
+  Eigen::VectorXd dq = Eigen::VectorXd::Constant(7, 0.3), out(7);
+  const auto r = s.filter.step(kHome, dq, at(1.0), out);
+  EXPECT_EQ(r.status, FilterStatus::kStale);
+  EXPECT_EQ(r.stale_inputs, kStalePerception);
+  EXPECT_EQ(r.perception_age_s, std::numeric_limits<double>::infinity());
+  EXPECT_LT(out.norm(), 1e-12) << "from rest, the brake ramp stays at rest";
+  EXPECT_FALSE(s.filter.hasSnapshot());
+}
+
+TEST(LiveFilter, TrustedThenInflatedThenStaleAsTheSnapshotAges) {
+  Live s;
+  const double T = s.config.perception_trust_s, Tb = s.config.perception_brake_s, v = s.config.object_speed_max_mps;
+  ConstraintSnapshot snap(2);
+  snap.capture_time_s = 10.0;
+  snap.boxes[0] = cube(Eigen::Vector3d(0.6, 0.3, 0.05), Eigen::Vector3d(0, -0.2, 0));
+  ASSERT_EQ(s.filter.setSnapshot(snap), SnapshotProblem::kOk);
+  Eigen::VectorXd dq = Eigen::VectorXd::Constant(7, 0.1), out(7);
+  struct Expect {
+    double age, inflation;
+    bool stale;
+  };
+  for (const Expect e : {Expect{0.0, 0, false}, Expect{T / 2, 0, false}, Expect{T, 0, false},
+                         Expect{(T + Tb) / 2, v * ((T + Tb) / 2 - T), false}, Expect{Tb, v * (Tb - T), false},
+                         Expect{Tb + 0.01, v * (Tb - T), true}, Expect{100, v * (Tb - T), true},
+                         Expect{-0.01, 0, true}}) {
+    s.filter.reject(out);  // every case from rest
+    const auto r = s.filter.step(kHome, dq, at(10.0 + e.age), out);
+    EXPECT_NEAR(r.perception_age_s, e.age, 1e-12) << e.age;
+    EXPECT_NEAR(r.perception_inflation_m, e.inflation, 1e-12) << e.age;
+    EXPECT_EQ(r.status == FilterStatus::kStale, e.stale) << e.age << " " << toString(r.status);
+    EXPECT_EQ(r.stale_inputs, e.stale ? kStalePerception : 0) << e.age;
+    const auto& timing = s.filter.rowSet().liveTiming();
+    EXPECT_NEAR(timing.extrapolate_s, std::clamp(e.age, 0.0, T), 1e-12) << e.age;
+    EXPECT_EQ(timing.drift, e.age <= T) << e.age;
+  }
+  // a fresh snapshot brings it back
+  snap.capture_time_s = 200.0;
+  ASSERT_EQ(s.filter.setSnapshot(snap), SnapshotProblem::kOk);
+  EXPECT_NE(s.filter.step(kHome, dq, at(200.01), out).status, FilterStatus::kStale);
+}
+
+TEST(LiveFilter, ARefusedSnapshotLeavesThePreviousOneAgeing) {
+  Live s;
+  ConstraintSnapshot snap(2);
+  snap.capture_time_s = 1.0;
+  snap.boxes[1] = cube(Eigen::Vector3d(0.6, 0.3, 0.05));
+  ASSERT_EQ(s.filter.setSnapshot(snap), SnapshotProblem::kOk);
+  ConstraintSnapshot bad = snap;
+  bad.capture_time_s = 1.3;
+  bad.boxes[1].center_m.x() = std::nan("");
+  int slot = -1;
+  EXPECT_EQ(s.filter.setSnapshot(bad, &slot), SnapshotProblem::kNotFinite);
+  EXPECT_EQ(slot, 1);
+  bad.boxes[1] = snap.boxes[1];
+  bad.capture_time_s = std::nan("");
+  EXPECT_EQ(s.filter.setSnapshot(bad), SnapshotProblem::kNotFinite);
+  EXPECT_EQ(s.filter.setSnapshot(ConstraintSnapshot(3)), SnapshotProblem::kCapacity);
+  EXPECT_EQ(s.filter.snapshotCaptureTime(), 1.0);
+  Eigen::VectorXd dq = Eigen::VectorXd::Zero(7), out(7);
+  EXPECT_NEAR(s.filter.step(kHome, dq, at(1.35), out).perception_age_s, 0.35, 1e-12);
+  EXPECT_EQ(s.filter.rowSet().liveBox(1).center_m, snap.boxes[1].center_m);
+}
+
+// The smallest clearance between the robot's scene spheres and a true box over a run.
+double clearance(const Robot& robot, const Eigen::VectorXd& q, const LiveBox& truth) {
+  Kinematics kin(robot.model);
+  kin.update(q);
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& link : *robot.config.scene_links) {
+    const auto* spheres = robot.cover.find(link);
+    if (!spheres) continue;
+    for (const auto& sp : spheres->spheres) {
+      const Eigen::Vector3d x = kin.pointInBase(robot.model.linkIndex(link), sp.center_link_m);
+      best = std::min(best, boxSignedDistance(x, truth.center_m, truth.R_base_box, truth.size_m, nullptr) - sp.radius_m);
+    }
+  }
+  return best;
+}
+
+// The guarantee of constraints/README.md#live-boxes-and-stale-perception in closed loop: a box
+// slides at 0.3 m/s toward the hand of an arm told to hold still; perception sees it once (with
+// its tracked velocity) and then goes silent. Up to the brake age the filter moves the arm out of
+// the way of every place the box can have reached, so the true box never gets closer than 1 mm
+// into the spheres; without the inflation (v̄ = 0, the negative control) the box runs into them.
+double worstClearance(double object_speed_max_mps, double box_speed_mps, int* stale_steps) {
+  Live s(1000, object_speed_max_mps);
+  Kinematics kin(s.robot.model);
+  kin.update(kHome);
+  const Eigen::Vector3d hand = kin.pointInBase(s.robot.model.linkIndex("fr3_hand"), Eigen::Vector3d::Zero());
+  // beside the hand, 10 cm from the nearest sphere: it arrives after a third of a second
+  LiveBox truth = cube(hand, Eigen::Vector3d(0, -box_speed_mps, 0));
+  while (clearance(s.robot, kHome, truth) < 0.1) truth.center_m.y() += 0.002;
+  ConstraintSnapshot snap(2);
+  snap.capture_time_s = 0;
+  snap.boxes[0] = truth;
+  EXPECT_EQ(s.filter.setSnapshot(snap), SnapshotProblem::kOk);
+  Eigen::VectorXd q = kHome, hold = Eigen::VectorXd::Zero(7), dq(7);
+  const double dt = s.config.dt_s;
+  double worst = std::numeric_limits<double>::infinity();
+  *stale_steps = 0;
+  for (int i = 0; i * dt <= s.config.perception_brake_s; ++i) {
+    const double t = i * dt;
+    truth.center_m = snap.boxes[0].center_m + t * truth.velocity_mps;
+    worst = std::min(worst, clearance(s.robot, q, truth));
+    const auto r = s.filter.step(q, hold, at(t), dq);
+    *stale_steps += r.status == FilterStatus::kStale;
+    q += dt * dq;
+  }
+  return worst;
+}
+
+TEST(LiveFilter, InflationKeepsTheArmClearOfABoxNoOneSeesMoving) {
+  int stale = 0;
+  const double guarded = worstClearance(0.3, 0.3, &stale);
+  EXPECT_GE(guarded, -1e-3);
+  EXPECT_EQ(stale, 0) << "the run ends at the brake age";
+  const double unguarded = worstClearance(0.0, 0.3, &stale);
+  std::printf("worst true clearance: %.4f m inflated, %.4f m without inflation\n", guarded, unguarded);
+  EXPECT_LT(unguarded, -0.01) << "the negative control: without inflation the box runs into the arm";
 }
 
 }  // namespace

@@ -90,13 +90,17 @@ TEST(FilterConfigFile, OptionalKeysAndTheirDefaults) {
   EXPECT_EQ(minimal->deceleration_radps2, 10);
   EXPECT_EQ(minimal->rows.joint_margin_rad, 0);
   EXPECT_TRUE(minimal->rows.scene_links.empty());
+  EXPECT_EQ(minimal->filter.perception_trust_s, 0.1);
+  EXPECT_EQ(minimal->filter.perception_brake_s, 0.5);
+  EXPECT_EQ(minimal->filter.object_speed_max_mps, 0.5);
   // every optional key given
   const std::string all = "format: tangent/filter\nversion: 1\nrate_hz: 125\nslack: soft_corner\n"
                           "beta: {joint_limit: 3, scene: 4, self_collision: 5, link_point: 6}\ntau: 0.01\n"
                           "slack_velocity: 7\nlambda_c: 80\ndrift_clipping: false\nguard: {gamma: 0, curvature: 0.5}\n"
                           "stale_after: 0.25\nvelocity_scale: 0.5\ndeceleration: 4\njoint_margin: 0.1\n"
                           "scene_links: [a, b]\nself_collision: {margin: 0.02, pairs: [[a, b]]}\n"
-                          "link_points:\n  - {name: p, link: l, point: [0.1, 0.2, 0.3], axis: y, max: -0.5}\n";
+                          "link_points:\n  - {name: p, link: l, point: [0.1, 0.2, 0.3], axis: y, max: -0.5}\n"
+                          "perception: {trust_age: 0.05, brake_age: 0.2, object_speed_max: 0.3}\n";
   const auto f = parseFilterFile(all, "all.yaml");
   ASSERT_TRUE(f.ok()) << f.message();
   EXPECT_EQ(f->rate_hz, 125);
@@ -124,6 +128,9 @@ TEST(FilterConfigFile, OptionalKeysAndTheirDefaults) {
   EXPECT_EQ(f->rows.link_points[0].axis, 1);
   EXPECT_EQ(f->rows.link_points[0].bound_m, -0.5);
   EXPECT_TRUE(f->rows.link_points[0].upper);
+  EXPECT_EQ(f->filter.perception_trust_s, 0.05);
+  EXPECT_EQ(f->filter.perception_brake_s, 0.2);
+  EXPECT_EQ(f->filter.object_speed_max_mps, 0.3);
   // linear slack
   const auto linear = parseFilterFile("format: tangent/filter\nversion: 1\nrate_hz: 60\nslack: linear\nbeta: 10\ntau: 1.0e-3\n", "l.yaml");
   ASSERT_TRUE(linear.ok()) << linear.message();
@@ -195,6 +202,14 @@ INSTANTIATE_TEST_SUITE_P(
                 "bad.yaml:8:5: link_points[0]: give exactly one of min or max"},
         BadFile{"link_point_axis", kRequired + "link_points:\n  - {name: p, link: l, axis: w, min: 0}\n",
                 "bad.yaml:8:30: link_points[0].axis: must be x, y or z"},
+        BadFile{"perception_unknown_key", kRequired + "perception: {trust_age: 0.1, speed: 1}\n",
+                "bad.yaml:7:37: perception.speed: unknown key (trust_age, brake_age or object_speed_max)"},
+        BadFile{"perception_brake_not_after_trust", kRequired + "perception: {trust_age: 0.2, brake_age: 0.1}\n",
+                "bad.yaml:7:41: perception.brake_age: brake_age must be > trust_age"},
+        BadFile{"perception_trust_zero", kRequired + "perception: {trust_age: 0}\n",
+                "bad.yaml:7:25: perception.trust_age: must be > 0, got 0"},
+        BadFile{"perception_speed_negative", kRequired + "perception: {object_speed_max: -0.1}\n",
+                "bad.yaml:7:32: perception.object_speed_max: must be >= 0, got -0.1"},
         BadFile{"link_point_no_name", kRequired + "link_points:\n  - {link: l, axis: z, min: 0}\n",
                 "bad.yaml:8:5: link_points[0].name: missing required key"}),
     [](const ::testing::TestParamInfo<BadFile>& p) { return std::string(p.param.name); });
@@ -288,6 +303,16 @@ INSTANTIATE_TEST_SUITE_P(
     EveryRule, ValidateFilterConfigRule,
     ::testing::Values(
         Rule{"dt_zero", [](FilterConfig& c) { c.dt_s = 0; }, "dt_s: must be finite and > 0, got 0"},
+        Rule{"perception_trust_nan", [](FilterConfig& c) { c.perception_trust_s = kNan; c.perception_brake_s = 1; },
+             "perception_trust_s: must be finite and > 0, got nan"},
+        Rule{"perception_brake_before_trust", [](FilterConfig& c) { c.perception_brake_s = c.perception_trust_s; },
+             "perception_brake_s: must be finite and > perception_trust_s (0.1), got 0.1"},
+        Rule{"perception_brake_inf", [](FilterConfig& c) { c.perception_brake_s = kInf; },
+             "perception_brake_s: must be finite and > perception_trust_s (0.1), got inf"},
+        Rule{"object_speed_negative", [](FilterConfig& c) { c.object_speed_max_mps = -1; },
+             "object_speed_max_mps: must be finite and >= 0, got -1"},
+        Rule{"object_speed_nan", [](FilterConfig& c) { c.object_speed_max_mps = kNan; },
+             "object_speed_max_mps: must be finite and >= 0, got nan"},
         Rule{"dt_negative", [](FilterConfig& c) { c.dt_s = -0.01; }, "dt_s: must be finite and > 0, got -0.01"},
         Rule{"dt_nan", [](FilterConfig& c) { c.dt_s = kNan; }, "dt_s: must be finite and > 0, got nan"},
         Rule{"dt_inf", [](FilterConfig& c) { c.dt_s = kInf; }, "dt_s: must be finite and > 0, got inf"},

@@ -481,5 +481,57 @@ TEST(TripleBufferAllocations, PublishingAndReadingAllocateNothing) {
             0);
 }
 
+// Live mode's control path: read the newest snapshot from the triple buffer, hand it to the filter
+// and step, through every age regime (trusted, inflated, stale, from the future), with slots
+// switching on and off and a refused snapshot now and then.
+TEST(LiveFilterAllocations, SnapshotHandOffAndStepsAllocateNothing) {
+  Robot robot = loadBundled("fr3");
+  ConstraintSet scene;
+  scene.planes.push_back({"table", Eigen::Vector3d::UnitZ(), 0.0});
+  RowSetOptions options;
+  options.scene_links = *robot.config.scene_links;
+  options.live_boxes = 6;
+  AtacomFilter filter =
+      AtacomFilter::create(RowSet::build(robot.model, robot.cover, scene, options).value(), pickPreset(robot.model)).value();
+  tangent::TripleBuffer<ConstraintSnapshot> buffer{ConstraintSnapshot(6)};
+  const int n = filter.dof();
+  Eigen::VectorXd q(n), a(n), dq(n);
+  q << 0, -0.5, 0, -2.0, 0, 1.8, 0.7;
+  a.setConstant(0.2);
+  const double dt = filter.config().dt_s;
+  long statuses = 0, refused = 0;
+  const long during = allocationsIn([&] {
+    for (int step = 0; step < 10000; ++step) {
+      const double now = step * dt;
+      if (step % 3 == 0) {  // the perception side: a new frame set every third step
+        ConstraintSnapshot& slot = buffer.writeSlot();
+        slot.sequence = step;
+        slot.capture_time_s = step % 900 < 600 ? now - 0.02 : now - 0.2 * (step % 900 - 600) * dt;
+        for (int b = 0; b < 6; ++b) {
+          LiveBox& box = slot.boxes[static_cast<std::size_t>(b)];
+          box.active = (step / 50 + b) % 3 != 0;
+          box.id = b;
+          box.center_m = Eigen::Vector3d(0.4 + 0.05 * b, 0.3 * std::sin(0.001 * step + b), 0.1);
+          box.size_m = Eigen::Vector3d(0.1, 0.1, 0.2);
+          box.velocity_mps = Eigen::Vector3d(0, 0.1, 0);
+        }
+        if (step % 999 == 0) slot.boxes[1].center_m.x() = std::nan("");  // refused, the old one ages
+        buffer.publish();
+      }
+      if (buffer.fresh()) refused += filter.setSnapshot(buffer.latest()) != SnapshotProblem::kOk;
+      StepTimes times{now, now, now};
+      if (step % 700 == 699) times.now_s = filter.snapshotCaptureTime() - 0.01;  // a snapshot from the future
+      const auto r = filter.step(q, a, times, dq);
+      statuses += static_cast<int>(r.status) + r.stale_inputs;
+      a[step % n] = -a[step % n];
+      q += dt * dq;
+    }
+  });
+  report("live: TripleBuffer::latest + AtacomFilter::setSnapshot + step, 10,000 steps", during);
+  EXPECT_EQ(during, 0) << "allocations in 10,000 live steps (" << filter.rows() << " rows)";
+  EXPECT_GT(statuses, 0);
+  EXPECT_GT(refused, 0);
+}
+
 }  // namespace
 }  // namespace tangent::constraints

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
 #include <random>
+#include <set>
 
 #include "../common/jacobian_check.hpp"
 #include "tangent/constraints/robot_config.hpp"
@@ -154,6 +157,181 @@ TEST(Rows, BadOptionsAreRefused) {
   o = {};
   o.self_collision_pairs = {{"fr3_link1", "nothing"}};
   EXPECT_FALSE(RowSet::build(f.model, f.cover, tabletop(), o).ok());
+}
+
+}  // namespace
+}  // namespace tangent::constraints
+
+namespace tangent::constraints {
+namespace {
+
+LiveBox liveCrate() {
+  const Box b = tabletop().boxes[0];
+  LiveBox l;
+  l.active = true;
+  l.id = 7;
+  l.center_m = b.center_m;
+  l.R_base_box = b.R_base_box;
+  l.size_m = b.size_m;
+  l.velocity_mps = b.velocity_mps;
+  l.angular_velocity_radps = b.angular_velocity_radps;
+  return l;
+}
+
+struct LiveRowsFixture {
+  Fixture f = load("fr3");
+  ConstraintSet scene = tabletop();  // with one file box, "crate"
+  RowSet rows = [this] {
+    RowSetOptions o;
+    o.live_boxes = 3;
+    return RowSet::build(f.model, f.cover, scene, o).value();
+  }();
+  Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.2, -0.3, 0.1, -2.1, 0.1, 1.9, 0.6).finished();
+  int live_begin() const {
+    for (int i = 0; i < rows.rows(); ++i)
+      if (rows.info()[static_cast<std::size_t>(i)].slot >= 0) return i;
+    return -1;
+  }
+  int per_box() const {
+    int count = 0;
+    for (const auto& info : rows.info()) count += info.slot == 0;
+    return count;
+  }
+};
+
+TEST(LiveRows, EmptySlotsAreOffAndLeaveTheOtherRowsAsTheyWere) {
+  LiveRowsFixture s;
+  auto plain = RowSet::build(s.f.model, s.f.cover, s.scene, {});
+  ASSERT_TRUE(plain.ok());
+  const int m = s.rows.rows(), m0 = plain->rows(), n = s.rows.dof();
+  ASSERT_EQ(m, m0 + 3 * s.per_box());
+  Eigen::VectorXd k(m), psi(m), k0(m0), psi0(m0);
+  Eigen::MatrixXd J(m, n), J0(m0, n);
+  s.rows.evaluate(s.q, k, J, psi);
+  plain->evaluate(s.q, k0, J0, psi0);
+  const int b = s.live_begin(), e = b + 3 * s.per_box();
+  for (int i = 0, i0 = 0; i < m; ++i) {
+    if (i >= b && i < e) {
+      EXPECT_EQ(k[i], kOffRow);
+      EXPECT_EQ(J.row(i).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ(psi[i], 0.0);
+      continue;
+    }
+    EXPECT_EQ(k[i], k0[i0]) << i;
+    EXPECT_EQ(J.row(i), J0.row(i0)) << i;
+    EXPECT_EQ(psi[i], psi0[i0]) << i;
+    ++i0;
+  }
+  EXPECT_EQ(s.rows.describe(b).rfind("box (live slot 0, empty): fr3_", 0), 0u) << s.rows.describe(b);
+}
+
+TEST(LiveRows, AnActiveSlotIsTheSameRowsAsTheFileBox) {
+  LiveRowsFixture s;
+  std::vector<LiveBox> boxes(3);
+  boxes[1] = liveCrate();
+  ASSERT_EQ(s.rows.setLiveBoxes(boxes), SnapshotProblem::kOk);
+  const int m = s.rows.rows(), n = s.rows.dof();
+  Eigen::VectorXd k(m), psi(m);
+  Eigen::MatrixXd J(m, n);
+  s.rows.evaluate(s.q, k, J, psi);
+  int file_row = -1;
+  for (int i = 0; i < m; ++i)
+    if (s.rows.type(i) == RowType::kBox && s.rows.info()[static_cast<std::size_t>(i)].slot < 0) {
+      file_row = i;
+      break;
+    }
+  ASSERT_GE(file_row, 0);
+  const int live_row = s.live_begin() + s.per_box();  // slot 1
+  for (int r = 0; r < s.per_box(); ++r) {
+    EXPECT_DOUBLE_EQ(k[live_row + r], k[file_row + r]) << r;
+    EXPECT_TRUE(J.row(live_row + r).isApprox(J.row(file_row + r), 1e-14) || J.row(file_row + r).norm() == 0) << r;
+    EXPECT_DOUBLE_EQ(psi[live_row + r], psi[file_row + r]) << r;
+  }
+  EXPECT_EQ(s.rows.describe(live_row).rfind("box id 7 (live slot 1): ", 0), 0u) << s.rows.describe(live_row);
+}
+
+TEST(LiveRows, JacobianAndDriftOfExtrapolatedBoxesMatchFiniteDifferences) {
+  LiveRowsFixture s;
+  std::vector<LiveBox> boxes(3);
+  boxes[0] = liveCrate();
+  boxes[2] = liveCrate();
+  boxes[2].center_m += Eigen::Vector3d(0.1, -0.35, 0.25);
+  boxes[2].velocity_mps = Eigen::Vector3d(-0.3, 0.2, 0.0);
+  ASSERT_EQ(s.rows.setLiveBoxes(boxes), SnapshotProblem::kOk);
+  const int m = s.rows.rows(), n = s.rows.dof();
+  auto at = [&](double t, const Eigen::VectorXd& q, Eigen::VectorXd* psi = nullptr) {
+    LiveTiming timing;
+    timing.extrapolate_s = t;
+    s.rows.setLiveTiming(timing);
+    Eigen::VectorXd k(m), p(m);
+    Eigen::MatrixXd J(m, n);
+    s.rows.evaluate(q, k, J, p);
+    if (psi) *psi = p;
+    return std::pair{k, Eigen::MatrixXd(J)};
+  };
+  for (double t : {0.0, 0.04, 0.09}) {
+    Eigen::VectorXd psi;
+    const auto [k, J] = at(t, s.q, &psi);
+    EXPECT_TRUE(tangent::testing::jacobianMatchesFiniteDifferences([&](const Eigen::VectorXd& x) { return at(t, x).first; },
+                                                                   J, s.q, 1e-7, 1e-5))
+        << t;
+    // ψ is the time derivative of k as the extrapolated box moves
+    const double h = 1e-6;
+    const Eigen::VectorXd dk = (at(t + h, s.q).first - at(t - h, s.q).first) / (2 * h);
+    for (int i = s.live_begin(); i < s.live_begin() + 3 * s.per_box(); ++i) EXPECT_NEAR(dk[i], psi[i], 1e-5) << t << " " << i;
+  }
+}
+
+TEST(LiveRows, InflationGrowsEveryLiveClearanceAndItsRateIsTheDrift) {
+  LiveRowsFixture s;
+  std::vector<LiveBox> boxes(3);
+  boxes[0] = liveCrate();
+  ASSERT_EQ(s.rows.setLiveBoxes(boxes), SnapshotProblem::kOk);
+  const int m = s.rows.rows(), n = s.rows.dof();
+  Eigen::VectorXd k0(m), psi0(m), k1(m), psi1(m);
+  Eigen::MatrixXd J0(m, n), J1(m, n);
+  s.rows.evaluate(s.q, k0, J0, psi0);
+  s.rows.setLiveTiming({0.0, 0.03, 0.5, false});
+  s.rows.evaluate(s.q, k1, J1, psi1);
+  for (int i = s.live_begin(); i < s.live_begin() + s.per_box(); ++i) {
+    EXPECT_NEAR(k1[i] - k0[i], 0.03, 1e-15) << i;
+    EXPECT_EQ(psi1[i], 0.5) << i;  // the box's own motion left out: its pose is held
+    EXPECT_EQ(J1.row(i), J0.row(i));
+  }
+  for (int i = 0; i < s.live_begin(); ++i) EXPECT_EQ(k1[i], k0[i]) << "file rows do not inflate";
+}
+
+TEST(LiveRows, ABadBoxIsRefusedAndChangesNothing) {
+  LiveRowsFixture s;
+  std::vector<LiveBox> good(3);
+  good[0] = liveCrate();
+  ASSERT_EQ(s.rows.setLiveBoxes(good), SnapshotProblem::kOk);
+  struct Case {
+    const char* what;
+    std::function<void(std::vector<LiveBox>&)> spoil;
+    SnapshotProblem expected;
+  };
+  const std::vector<Case> cases = {
+      {"NaN centre", [](auto& b) { b[1] = liveCrate(); b[1].center_m.x() = std::nan(""); }, SnapshotProblem::kNotFinite},
+      {"inf velocity", [](auto& b) { b[2] = liveCrate(); b[2].velocity_mps.z() = INFINITY; }, SnapshotProblem::kNotFinite},
+      {"negative size", [](auto& b) { b[0].size_m.y() = -0.01; }, SnapshotProblem::kNegativeSize},
+      {"mirrored R", [](auto& b) { b[0].R_base_box.col(2) *= -1; }, SnapshotProblem::kNotARotation},
+      {"skewed R", [](auto& b) { b[0].R_base_box(0, 1) += 1e-3; }, SnapshotProblem::kNotARotation},
+      {"too few", [](auto& b) { b.pop_back(); }, SnapshotProblem::kCapacity},
+      {"too many", [](auto& b) { b.emplace_back(); }, SnapshotProblem::kCapacity},
+  };
+  for (const auto& c : cases) {
+    std::vector<LiveBox> bad = good;
+    c.spoil(bad);
+    int slot = -1;
+    EXPECT_EQ(s.rows.setLiveBoxes(bad, &slot), c.expected) << c.what;
+    EXPECT_TRUE(s.rows.liveBox(0).active && s.rows.liveBox(0).center_m == good[0].center_m) << c.what;
+    EXPECT_FALSE(s.rows.liveBox(1).active || s.rows.liveBox(2).active) << c.what;
+  }
+  // an inactive slot may hold anything: it is never evaluated
+  std::vector<LiveBox> ignored = good;
+  ignored[1].center_m.setConstant(std::nan(""));
+  EXPECT_EQ(s.rows.setLiveBoxes(ignored), SnapshotProblem::kOk);
 }
 
 }  // namespace

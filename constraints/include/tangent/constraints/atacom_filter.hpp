@@ -33,6 +33,14 @@ struct FilterConfig {
   double guard_curvature = 2.0;
   // finite > 0: an older policy action or robot state (or one dated in the future): brake, stale
   double stale_after_s = 0.1;
+  // live perception (constraints/README.md#live-boxes-and-stale-perception), used only when the rows
+  // have live box slots. A snapshot up to perception_trust_s old is trusted: its boxes are moved
+  // along their tracked velocities. Older, every live box's clearance grows by
+  // object_speed_max_mps x (age - perception_trust_s), the furthest any point of an object can
+  // have moved unseen. Older than perception_brake_s, none yet, or dated in the future: brake, stale.
+  double perception_trust_s = 0.1;    // finite > 0
+  double perception_brake_s = 0.5;    // finite > perception_trust_s
+  double object_speed_max_mps = 0.5;  // finite >= 0: bounds the speed of every point of an object
   // braking deceleration per joint, rad/s^2: one finite entry > 0 per joint; empty:
   // kDefaultDeceleration_radps2 for every joint. Any other size is an error.
   Eigen::VectorXd a_max;
@@ -64,8 +72,12 @@ struct TouchingRows {
   double k[kCapacity] = {};           // their constraint values
 };
 
+// Which inputs made a step stale (FilterStep::stale_inputs, a bit set).
+enum StaleInput : int { kStaleAction = 1, kStaleState = 2, kStalePerception = 4 };
+
 struct FilterStep {
   FilterStatus status = FilterStatus::kOk;
+  int stale_inputs = 0;  // StaleInput bits; 0 unless status is stale
   double k_max = 0;      // largest constraint value (<= 0 safe)
   int k_max_row = -1;    // which row (RowSet::info())
   int touching = 0;      // rows with k > -τ (may exceed touching_rows.count)
@@ -96,6 +108,11 @@ struct FilterStep {
   // depend on the same joints (spheres under one plane) leave other directions free;
   // bq_sigma_max says whether they lock every direction.
   bool over_constrained = false;
+
+  // live mode only (0 otherwise): the age of the snapshot in use (now_s - its capture time;
+  // +infinity before the first one) and the clearance its boxes were grown by
+  double perception_age_s = 0;
+  double perception_inflation_m = 0;
 };
 
 class AtacomFilter {
@@ -123,6 +140,13 @@ class AtacomFilter {
   // An upstream stage (policy runner, Cartesian mapping) found invalid input: zero velocity,
   // status invalid, and the stale brake ramp restarts from zero, exactly as for NaN in step().
   FilterStep reject(Eigen::Ref<Eigen::VectorXd> dq_safe);
+  // Live mode (RowSetOptions::live_boxes > 0): the newest snapshot's boxes fill the live rows and
+  // its capture time dates them for every following step. Allocates nothing and takes bounded
+  // time. A refused snapshot (the problem is returned; the bad slot in *bad_slot) changes
+  // nothing: the previous one stays in use, and ages.
+  SnapshotProblem setSnapshot(const ConstraintSnapshot& snapshot, int* bad_slot = nullptr);
+  bool hasSnapshot() const { return has_snapshot_; }
+  double snapshotCaptureTime() const { return capture_time_s_; }
   // evaluated constraint values of the last step
   const Eigen::VectorXd& k() const { return k_; }
   // the safe velocity of the last step before saturation and the guard, G (u_aux + B_q u_rfm)
@@ -141,6 +165,8 @@ class AtacomFilter {
       previous_;
   Eigen::MatrixXd J_;
   std::vector<int> touching_;
+  bool has_snapshot_ = false;
+  double capture_time_s_ = 0;
 };
 
 }  // namespace tangent::constraints

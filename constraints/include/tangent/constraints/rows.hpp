@@ -12,6 +12,7 @@
 #include "tangent/constraints/constraint_set.hpp"
 #include "tangent/core/diagnostic.hpp"
 #include "tangent/constraints/kinematics.hpp"
+#include "tangent/constraints/snapshot.hpp"
 #include "tangent/constraints/sphere_cover.hpp"
 
 namespace tangent::constraints {
@@ -28,6 +29,7 @@ struct RowInfo {
   int other_link = -1;    // self-collision
   int other_sphere = -1;
   std::string object;     // plane / box name, "workspace -x", link-point row name
+  int slot = -1;          // live box rows: the slot (ConstraintSnapshot::boxes index)
 };
 
 // A point fixed on a link kept on one side of an axis-aligned bound in the base frame
@@ -47,6 +49,22 @@ struct RowSetOptions {
   std::vector<std::pair<std::string, std::string>> self_collision_pairs;  // link pairs
   double self_collision_margin_m = 0;
   std::vector<LinkPointRow> link_points;
+  // live mode: slots for this many perceived boxes (ConstraintSnapshot capacity), one row per slot
+  // and scene sphere after the constraint set's own boxes, all off until setLiveBoxes() fills them
+  int live_boxes = 0;
+};
+
+// What a live box row's value is while its slot is empty: far below every real row (a sphere 1 km
+// outside a box), with no gradient and no drift, so that ATACOM's slack absorbs it exactly (c = 0,
+// h = 0) and the row neither moves the arm nor shows in k_max.
+inline constexpr double kOffRow = -1e3;
+
+// How evaluate() places the live boxes at one step (constraints/README.md#live-boxes-and-stale-perception).
+struct LiveTiming {
+  double extrapolate_s = 0;       // each box moved along its velocity for this long
+  double inflation_m = 0;         // added to the clearance of every live box row
+  double inflation_rate_mps = 0;  // d(inflation)/dt, added to those rows' drift
+  bool drift = true;              // the boxes' own velocities in the drift (false: pose held)
 };
 
 class RowSet {
@@ -66,6 +84,16 @@ class RowSet {
   // One line naming the row for people: "box crate: fr3_link5 sphere 3", "joint_limit fr3_joint4",
   // "self_collision fr3_link1 sphere 2 / fr3_hand sphere 0". Allocates: off the control path.
   std::string describe(int row) const;
+
+  // live box slots (RowSetOptions::live_boxes) and their boxes as last set
+  int liveCapacity() const { return static_cast<int>(live_.size()); }
+  const LiveBox& liveBox(int slot) const { return live_[static_cast<std::size_t>(slot)]; }
+  // Copies one box per slot into the live rows; allocates nothing. Returns the problem of the
+  // first bad box (check(); its slot in *bad_slot) and then changes nothing; kCapacity when the
+  // count differs from liveCapacity().
+  SnapshotProblem setLiveBoxes(const std::vector<LiveBox>& boxes, int* bad_slot = nullptr);
+  void setLiveTiming(const LiveTiming& timing) { timing_ = timing; }
+  const LiveTiming& liveTiming() const { return timing_; }
 
   // k (m), J_k_q (m x n), psi_z (m) at joint positions q
   void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> k,
@@ -87,6 +115,8 @@ class RowSet {
   ConstraintSet scene_;
   std::vector<std::pair<int, int>> self_pairs_;  // sphere indices
   double self_margin_m_ = 0;
+  std::vector<LiveBox> live_;
+  LiveTiming timing_;
   std::vector<LinkPointRow> points_;
   std::vector<int> point_links_;
   std::vector<RowInfo> info_;

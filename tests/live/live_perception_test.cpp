@@ -1,0 +1,140 @@
+// live_perception.hpp on a rendered scene: one frame set to a snapshot whose boxes are the scene
+// pipeline's, and the faults of a frame set (late and doubled cameras, a pose that jumps, frozen
+// and reordered frames, a burst of invalid depth), each with its outcome and the snapshot left as
+// it was.
+#include "tangent/live/live_perception.hpp"
+
+#include <gtest/gtest.h>
+
+#include "tangent/perception/images.hpp"
+
+namespace tangent::live {
+namespace {
+
+const std::string kScene = std::string(TANGENT_SOURCE_DIR) + "/data/scenes/tabletop_small";
+
+struct Fixture {
+  perception::SceneDescription scene = perception::readSceneDescription(kScene).value();
+  std::vector<perception::View> views = perception::loadViews(scene).value();
+  LiveOptions options = [] {
+    LiveOptions o;
+    o.tracker.capacity = 8;
+    return o;
+  }();
+  LivePerception live = LivePerception::create(scene, options).value();
+
+  FrameSet frameSet(long long sequence, double stamp_s) const {
+    FrameSet f;
+    f.sequence = sequence;
+    for (const auto& v : views) f.cameras.push_back({v, stamp_s, std::nullopt});
+    return f;
+  }
+};
+
+int active(const constraints::ConstraintSnapshot& s) {
+  int n = 0;
+  for (const auto& b : s.boxes) n += b.active;
+  return n;
+}
+
+TEST(LivePerception, AFrameSetBecomesASnapshotOfThePipelinesBoxes) {
+  Fixture s;
+  constraints::ConstraintSnapshot snap(8);
+  const FrameOutcome out = s.live.process(s.frameSet(0, 5.0), &snap);
+  ASSERT_EQ(out.kind, FrameOutcome::Kind::kPublished) << out.error;
+  EXPECT_EQ(snap.capture_time_s, 5.0);
+  EXPECT_EQ(snap.sequence, 0);
+  // the offline pipeline on the same views: the same obstacles, the same boxes
+  const auto offline = perception::runScenePipeline(s.scene, s.views, s.options.pipeline).value();
+  ASSERT_EQ(active(snap), static_cast<int>(offline.constraints.boxes.size()));
+  for (const auto& box : offline.constraints.boxes) {
+    const constraints::LiveBox* live = nullptr;
+    for (const auto& b : snap.boxes)
+      if (b.active && b.id == box.id) live = &b;
+    ASSERT_NE(live, nullptr) << box.name;
+    EXPECT_LT((live->center_m - box.center_m).norm(), 1e-9) << box.name;
+    EXPECT_NEAR(live->size_m.prod(), box.size_m.prod(), 1e-12) << box.name;
+  }
+  ASSERT_TRUE(s.live.staticConstraints());
+  EXPECT_EQ(s.live.staticConstraints()->planes.size(), 1u);
+  EXPECT_TRUE(s.live.staticConstraints()->boxes.empty());
+}
+
+TEST(LivePerception, FrozenAndReorderedFramesAreRefusedAndChangeNothing) {
+  Fixture s;
+  constraints::ConstraintSnapshot snap(8);
+  ASSERT_EQ(s.live.process(s.frameSet(0, 1.0), &snap).kind, FrameOutcome::Kind::kPublished);
+  const auto before = snap;
+  EXPECT_EQ(s.live.process(s.frameSet(1, 1.0), &snap).kind, FrameOutcome::Kind::kOutOfOrder) << "frozen";
+  EXPECT_EQ(s.live.process(s.frameSet(2, 0.9), &snap).kind, FrameOutcome::Kind::kOutOfOrder) << "older";
+  EXPECT_EQ(snap.sequence, before.sequence);
+  EXPECT_EQ(snap.capture_time_s, before.capture_time_s);
+  EXPECT_EQ(s.live.process(s.frameSet(3, 1.1), &snap).kind, FrameOutcome::Kind::kPublished);
+}
+
+TEST(LivePerception, ALateOrDoubledCameraIsDroppedNotWaitedFor) {
+  Fixture s;
+  constraints::ConstraintSnapshot snap(8);
+  FrameSet f = s.frameSet(0, 2.0);
+  f.cameras[1].stamp_s = 2.0 - 0.05;  // 50 ms behind the other camera
+  f.cameras.push_back(f.cameras[0]);  // and the first one twice
+  const FrameOutcome out = s.live.process(f, &snap);
+  EXPECT_EQ(out.kind, FrameOutcome::Kind::kPublished) << out.error;
+  ASSERT_EQ(out.dropped.size(), 2u);
+  EXPECT_EQ(out.dropped[0], "right: 50 ms late");
+  EXPECT_EQ(out.dropped[1], "left: sent twice");
+  EXPECT_EQ(out.capture_time_s, 2.0) << "the set's time is that of the cameras kept";
+  FrameSet none = s.frameSet(1, 3.0);
+  for (auto& c : none.cameras) c.stamp_s = std::nan("");
+  EXPECT_EQ(s.live.process(none, &snap).kind, FrameOutcome::Kind::kNoCameras);
+}
+
+TEST(LivePerception, AWristCameraWhosePoseJumpsIsDroppedForOneSet) {
+  Fixture s;
+  constraints::ConstraintSnapshot snap(8);
+  const Eigen::Isometry3d T = s.scene.cameras[0].model.T_base_camera;
+  FrameSet f = s.frameSet(0, 1.0);
+  f.cameras[0].T_base_camera = T;
+  ASSERT_EQ(s.live.process(f, &snap).kind, FrameOutcome::Kind::kPublished);
+  Eigen::Isometry3d jumped = T;
+  jumped.translation().x() += 0.3;
+  f = s.frameSet(1, 1.1);
+  f.cameras[0].T_base_camera = jumped;
+  FrameOutcome out = s.live.process(f, &snap);
+  EXPECT_EQ(out.kind, FrameOutcome::Kind::kPublished) << "the other camera still sees";
+  ASSERT_EQ(out.dropped.size(), 1u);
+  EXPECT_EQ(out.dropped[0].rfind("left: pose jumped 0.300 m", 0), 0u) << out.dropped[0];
+  // the next set at the new pose is consistent with it again
+  f = s.frameSet(2, 1.2);
+  f.cameras[0].T_base_camera = jumped;
+  out = s.live.process(f, &snap);
+  EXPECT_TRUE(out.dropped.empty());
+  f = s.frameSet(3, 1.3);
+  f.cameras[0].T_base_camera = T;
+  f.cameras[0].T_base_camera->matrix()(0, 0) = std::nan("");
+  out = s.live.process(f, &snap);
+  ASSERT_EQ(out.dropped.size(), 1u);
+  EXPECT_EQ(out.dropped[0], "left: pose not finite");
+}
+
+TEST(LivePerception, ABurstOfInvalidDepthLeavesTheLastSnapshotInPlace) {
+  Fixture s;
+  constraints::ConstraintSnapshot snap(8);
+  ASSERT_EQ(s.live.process(s.frameSet(0, 1.0), &snap).kind, FrameOutcome::Kind::kPublished);
+  const auto before = snap;
+  FrameSet zero = s.frameSet(1, 1.1);
+  for (auto& c : zero.cameras) std::fill(c.view.depth.depth_m.begin(), c.view.depth.depth_m.end(), 0.0f);
+  const FrameOutcome out = s.live.process(zero, &snap);
+  // masks without any depth: the objects are bounded by their visual hulls against the table found
+  // before, or, if nothing is usable, nothing is published; never a snapshot without the obstacles
+  if (out.kind == FrameOutcome::Kind::kPublished) {
+    EXPECT_EQ(active(snap), active(before));
+  } else {
+    EXPECT_EQ(out.kind, FrameOutcome::Kind::kPipelineFailed);
+    EXPECT_FALSE(out.error.empty());
+    EXPECT_EQ(snap.sequence, before.sequence);
+  }
+}
+
+}  // namespace
+}  // namespace tangent::live
