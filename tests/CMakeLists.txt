@@ -201,6 +201,33 @@ if(TANGENT_BUILD_TESTS)
     "'${TANGENT_BIN}' filter replay ${FR3_REPLAY_SH} --unsafe --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/filter_replay_csv_unsafe.csv' > /dev/null && head -1 '${CMAKE_CURRENT_BINARY_DIR}/filter_replay_csv_unsafe.csv' && grep -c ',ok,1,1,1,' '${CMAKE_CURRENT_BINARY_DIR}/filter_replay_csv_unsafe.csv'")
   # unfiltered: nothing was scaled on any of the 357 steps
   set_tests_properties(cli.filter_replay_csv_unsafe PROPERTIES PASS_REGULAR_EXPRESSION "^${REPLAY_CSV_HEADER}\n357\n$")
+  # live mode on the rendered moving scene (tangent live --replay): the arm holds still while a box
+  # slides at 0.3 m/s into it; the filter, fed by live perception, keeps the true box (ground truth)
+  # clear, and the same run without tracking (no velocities, no drift) comes at least 1 cm closer
+  set(LIVE_DEMO --replay ${PROJECT_SOURCE_DIR}/data/scenes/moving_box --robot ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml
+    --config ${PROJECT_SOURCE_DIR}/data/filters/pick_fr3.yaml --q0 "0.05,0.75,0,-1.75,0,2.5,0.785"
+    --actions ${PROJECT_SOURCE_DIR}/data/replay/fr3_hold.csv)
+  string(REPLACE ";" " " LIVE_DEMO_SH "${LIVE_DEMO}")
+  string(REPLACE "--q0 0.05" "--q0 '0.05" LIVE_DEMO_SH "${LIVE_DEMO_SH}")
+  string(REPLACE "0.785 " "0.785' " LIVE_DEMO_SH "${LIVE_DEMO_SH}")
+  add_test(NAME cli.live_tracking_beats_no_tracking COMMAND sh -c
+    "a=$('${TANGENT_BIN}' live ${LIVE_DEMO_SH} -o '${CMAKE_CURRENT_BINARY_DIR}/live_tracked.csv' 2>/dev/null | sed -n 's/^true clearance.*worst \\([-0-9.e]*\\) m.*/\\1/p'); \
+     b=$('${TANGENT_BIN}' live ${LIVE_DEMO_SH} --no-tracking -o '${CMAKE_CURRENT_BINARY_DIR}/live_untracked.csv' 2>/dev/null | sed -n 's/^true clearance.*worst \\([-0-9.e]*\\) m.*/\\1/p'); \
+     echo \"tracked $a untracked $b\"; awk -v a=\"$a\" -v b=\"$b\" 'BEGIN { exit !(a != \"\" && b != \"\" && a >= -0.001 && b < a - 0.01) }'")
+  set_tests_properties(cli.live_tracking_beats_no_tracking PROPERTIES PASS_REGULAR_EXPRESSION "^tracked [0-9.]+ untracked [-0-9.]+\n$")
+  # the replay CSV gains the snapshot columns; the first steps brake (no snapshot yet), then it runs
+  add_test(NAME cli.live_csv COMMAND sh -c
+    "'${TANGENT_BIN}' live ${LIVE_DEMO_SH} -o '${CMAKE_CURRENT_BINARY_DIR}/live_csv.csv' > /dev/null 2>&1 && head -1 '${CMAKE_CURRENT_BINARY_DIR}/live_csv.csv' && sed -n 2p '${CMAKE_CURRENT_BINARY_DIR}/live_csv.csv' | cut -d, -f23-")
+  set_tests_properties(cli.live_csv PROPERTIES PASS_REGULAR_EXPRESSION
+    "^${REPLAY_CSV_HEADER},perception_age_s,perception_inflation_m,snapshot,true_clearance_m\n[-0-9.e]+,stale,[^\n]*,inf,0,-1,[0-9.e]+\n$")
+  # the same on three threads against the wall clock
+  add_test(NAME cli.live_realtime COMMAND ${TANGENT_BIN} live ${LIVE_DEMO} --realtime -o ${CMAKE_CURRENT_BINARY_DIR}/live_rt.csv)
+  set_tests_properties(cli.live_realtime PROPERTIES PASS_REGULAR_EXPRESSION
+    "on the wall clock.*control: hand-off \\+ step [0-9]+ us median.*true clearance \\(ground_truth.yaml\\): worst 0[.][0-9]+ m\n")
+  # a static scene has no capture times: refused with a line that says so
+  add_test(NAME cli.live_needs_timestamps COMMAND sh -c
+    "'${TANGENT_BIN}' live --replay '${PROJECT_SOURCE_DIR}/data/scenes/tabletop_small' --robot '${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml' --q0 0,0,0,-1.5,0,1.5,0 --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_hold.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/never_live.csv' 2>&1; test $? -eq 1 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/never_live.csv'")
+  set_tests_properties(cli.live_needs_timestamps PROPERTIES PASS_REGULAR_EXPRESSION "tangent: error: .*tabletop_small: the scene has no timestamps")
   add_test(NAME cli.validate_filter_presets COMMAND ${TANGENT_BIN} validate ${PROJECT_SOURCE_DIR}/data/filters/pick_fr3.yaml
     ${PROJECT_SOURCE_DIR}/data/filters/air_hockey_iiwa14.yaml ${PROJECT_SOURCE_DIR}/data/replay/fr3_tabletop.yaml
     ${PROJECT_SOURCE_DIR}/data/replay/air_hockey.yaml)

@@ -12,7 +12,7 @@ add_library(tangent_cli OBJECT ${TANGENT_CLI_SOURCES})
 target_include_directories(tangent_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tangent)
 target_link_libraries(tangent_cli PUBLIC tangent_perception tangent_constraints tangent_robot_tools tangent_calib CLI11::CLI11
   PRIVATE assimp::assimp tangent_warnings)
-target_link_libraries(tangent_cli PUBLIC tangent_render)
+target_link_libraries(tangent_cli PUBLIC tangent_render tangent_live)
 
 add_executable(tangent tangent/main.cpp)
 target_link_libraries(tangent PRIVATE tangent_cli CLI11::CLI11 tangent_warnings)

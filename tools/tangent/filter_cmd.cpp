@@ -88,79 +88,135 @@ Result<ActionTable> readActions(const std::string& path, int dof) {
   return table;
 }
 
-int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
-  auto fail = [&](const std::string& why) {
-    err << "tangent: error: " << why << '\n';
-    return 1;
-  };
-  auto robot = loadRobot(o.robot, {}, "");
-  if (!robot) return fail(robot.errors().front().str());
+Result<FilterSetup> setupFilter(const std::string& robot_path, const std::string& config_path, const ConstraintSet& scene,
+                                double rate_hz, int live_boxes) {
+  auto fail = [](const std::string& why) { return Result<FilterSetup>(Diagnostics{{"", 0, 0, "", why}}); };
+  auto robot = loadRobot(robot_path, {}, "");
+  if (!robot) return robot.errors();
   const RobotModel& model = robot->model;
-  if (!robot->spheres) return fail(o.robot + ": the robot config names no sphere cover (spheres:)");
-  const int n = model.dof();
-  auto scene = readConstraintSet(o.constraints);
-  if (!scene) return fail(scene.errors().front().str());
+  if (!robot->spheres) return fail(robot_path + ": the robot config names no sphere cover (spheres:)");
   FilterFile file;
-  if (!o.config.empty()) {
-    auto f = readFilterFile(o.config);
-    if (!f) return fail(f.errors().front().str());
+  if (!config_path.empty()) {
+    auto f = readFilterFile(config_path);
+    if (!f) return f.errors();
     file = std::move(f).value();
   }
   if (file.rows.scene_links.empty()) {
     // the robot config's scene_links (constraints/README.md#robot-config) unless the filter config gives them
-    auto config = readRobotConfig(o.robot);
+    auto config = readRobotConfig(robot_path);
     if (config.ok() && config->scene_links) file.rows.scene_links = *config->scene_links;
   }
-  std::string why;
-  const auto q0 = parseJointList(o.q0, &why);
-  if (!q0) return fail(why);
-  why = model.checkConfiguration(*q0);
-  if (!why.empty()) return fail("--q0: " + why);
-  auto actions = readActions(o.actions, n);
-  if (!actions) return fail(actions.errors().front().str());
   auto row_options = rowOptions(file, model, *robot->spheres);  // reads self_collision.srdf
-  if (!row_options) return fail(row_options.errors().front().str());
-  auto rows = RowSet::build(model, *robot->spheres, *scene, *row_options);
-  if (!rows) return fail(rows.errors().front().str());
-  auto created = AtacomFilter::create(std::move(rows).value(), makeConfig(file, model, o.rate_hz));
+  if (!row_options) return row_options.errors();
+  row_options->live_boxes = live_boxes;
+  auto rows = RowSet::build(model, *robot->spheres, scene, *row_options);
+  if (!rows) return rows.errors();
+  auto created = AtacomFilter::create(std::move(rows).value(), makeConfig(file, model, rate_hz));
   if (!created) {
     // every problem, one line each, naming the config they came from and the field
-    const std::string from = o.config.empty() ? std::string("filter config") : o.config;
-    std::string lines;
-    for (const auto& e : created.errors()) lines += (lines.empty() ? "" : "\ntangent: error: ") + from + ": " + e.str();
-    return fail(lines);
+    const std::string from = config_path.empty() ? std::string("filter config") : config_path;
+    Diagnostics lines;
+    for (const auto& e : created.errors()) lines.push_back({"", 0, 0, "", from + ": " + e.str()});
+    return lines;
   }
-  AtacomFilter& filter = *created;
-  const FilterConfig& config = filter.config();
+  FilterSetup setup;
+  setup.robot = std::move(robot).value();
+  setup.filter = std::make_unique<AtacomFilter>(std::move(created).value());
+  return setup;
+}
 
-  // the policy side: rows at the policy rate, cut into chunks, through the runner
+Result<ActionFeed> ActionFeed::create(ActionTable actions, const ReplayOptions& o, AtacomFilter& filter,
+                                     const RobotModel& model) {
+  auto fail = [](const std::string& why) { return Result<ActionFeed>(Diagnostics{{"", 0, 0, "", why}}); };
   if (o.interpolate != "zoh" && o.interpolate != "linear")
     return fail("--interpolate must be zoh or linear, not '" + o.interpolate + "'");
   if (o.execute > 0 && o.chunk <= 0) return fail("--execute needs --chunk");
   if (o.chunk < 0 || o.execute < 0) return fail("--chunk and --execute must be positive");
   if (o.chunk > 0 && o.execute > o.chunk)
     return fail("--execute " + std::to_string(o.execute) + " is more than the chunk of " + std::to_string(o.chunk));
-  const std::size_t n_rows = actions->t.size();
-  std::vector<double> t_policy = actions->t;
+  ActionFeed feed;
+  feed.actions_ = std::move(actions);
+  const std::size_t n_rows = feed.actions_.t.size();
+  feed.t_policy_ = feed.actions_.t;
   if (o.policy_rate_hz > 0)
-    for (std::size_t i = 0; i < n_rows; ++i) t_policy[i] = actions->t[0] + static_cast<double>(i) / o.policy_rate_hz;
-  const double dt = config.dt_s;
-  const double policy_rate = o.policy_rate_hz > 0 ? o.policy_rate_hz
-                             : n_rows > 1         ? static_cast<double>(n_rows - 1) / (t_policy.back() - t_policy.front())
-                                                  : 1 / dt;
+    for (std::size_t i = 0; i < n_rows; ++i)
+      feed.t_policy_[i] = feed.actions_.t[0] + static_cast<double>(i) / o.policy_rate_hz;
+  const double dt = filter.config().dt_s;
+  feed.policy_rate_ = o.policy_rate_hz > 0 ? o.policy_rate_hz
+                      : n_rows > 1         ? static_cast<double>(n_rows - 1) / (feed.t_policy_.back() - feed.t_policy_.front())
+                                           : 1 / dt;
   PolicyRunnerConfig runner_config;
-  runner_config.policy_rate_hz = policy_rate;
+  runner_config.policy_rate_hz = feed.policy_rate_;
   runner_config.chunk_size = o.chunk > 0 ? o.chunk : 2;
   runner_config.execute = o.chunk > 0 ? (o.execute > 0 ? o.execute : o.chunk) : 1;
   runner_config.interpolation = o.interpolate == "linear" ? Interpolation::kLinear : Interpolation::kZeroOrderHold;
-  std::unique_ptr<CartesianPolicy> cartesian;
-  if (actions->cartesian) cartesian = std::make_unique<CartesianPolicy>(model);  // x-y of the tip, DLS
-  PolicyRunner runner(filter, runner_config, cartesian.get());
-  const int dim = runner.actionDim();
-  const auto stride = static_cast<std::size_t>(runner_config.execute);
-  Eigen::MatrixXd chunk(dim, runner_config.chunk_size);
+  // x-y of the tip, DLS
+  if (feed.actions_.cartesian) feed.cartesian_ = std::make_unique<CartesianPolicy>(model);
+  feed.runner_ = std::make_unique<PolicyRunner>(filter, runner_config, feed.cartesian_.get());
+  feed.stride_ = static_cast<std::size_t>(runner_config.execute);
+  feed.chunk_.resize(feed.runner_->actionDim(), runner_config.chunk_size);
+  feed.end_ = feed.t_policy_.back() + (o.policy_rate_hz > 0 ? 1 / o.policy_rate_hz : dt);
+  return feed;
+}
 
-  const double t0 = t_policy.front(), t_end = t_policy.back() + (o.policy_rate_hz > 0 ? 1 / o.policy_rate_hz : dt);
+RunnerStep ActionFeed::step(const Eigen::VectorXd& q, double t, Eigen::VectorXd& dq) {
+  const std::size_t n_rows = actions_.t.size();
+  const int dim = runner_->actionDim();
+  const auto chunk_size = static_cast<std::size_t>(runner_->config().chunk_size);
+  // submit every chunk issued at or before t
+  while (next_ < n_rows && t_policy_[next_] <= t + 1e-12) {
+    const std::size_t count = std::min(chunk_size, n_rows - next_);
+    for (std::size_t c = 0; c < count; ++c)
+      chunk_.col(static_cast<Eigen::Index>(c)) = Eigen::Map<const Eigen::VectorXd>(actions_.a[next_ + c].data(), dim);
+    runner_->submit(t_policy_[next_], chunk_.leftCols(static_cast<Eigen::Index>(count)));
+    ++chunks_;
+    next_ += stride_;
+  }
+  return runner_->step(q, t, t, dq);
+}
+
+Result<std::pair<Eigen::VectorXd, ActionFeed>> loadPolicyInput(const ReplayOptions& o, AtacomFilter& filter,
+                                                                const RobotModel& model) {
+  auto fail = [](const std::string& why) {
+    return Result<std::pair<Eigen::VectorXd, ActionFeed>>(Diagnostics{{"", 0, 0, "", why}});
+  };
+  std::string why;
+  const auto q0 = parseJointList(o.q0, &why);
+  if (!q0) return fail(why);
+  why = model.checkConfiguration(*q0);
+  if (!why.empty()) return fail("--q0: " + why);
+  auto actions = readActions(o.actions, model.dof());
+  if (!actions) return actions.errors();
+  auto feed = ActionFeed::create(std::move(actions).value(), o, filter, model);
+  if (!feed) return feed.errors();
+  return std::pair<Eigen::VectorXd, ActionFeed>(*q0, std::move(feed).value());
+}
+
+int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
+  auto fail = [&](const std::string& why) {
+    err << "tangent: error: " << why << '\n';
+    return 1;
+  };
+  auto scene = readConstraintSet(o.constraints);
+  if (!scene) return fail(scene.errors().front().str());
+  auto setup = setupFilter(o.robot, o.config, *scene, o.rate_hz);
+  if (!setup) {
+    std::string lines;
+    for (const auto& e : setup.errors()) lines += (lines.empty() ? "" : "\ntangent: error: ") + e.str();
+    return fail(lines);
+  }
+  const RobotModel& model = setup->robot.model;
+  const int n = model.dof();
+  AtacomFilter& filter = *setup->filter;
+  const FilterConfig& config = filter.config();
+  auto input = loadPolicyInput(o, filter, model);
+  if (!input) return fail(input.errors().front().str());
+  const Eigen::VectorXd* q0 = &input->first;
+  ActionFeed* feed = &input->second;
+  const double dt = config.dt_s;
+  const double policy_rate = feed->policyRate();
+  const PolicyRunnerConfig& runner_config = feed->config();
+  const double t0 = feed->start(), t_end = feed->end();
   std::ostringstream csv;
   csv.precision(9);
   csv << "t";
@@ -173,21 +229,11 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   RowSet probe = filter.rowSet();
   std::map<std::string, long> counts;
   std::vector<long> touching_steps(static_cast<std::size_t>(filter.rows()), 0);
-  long steps = 0, violating = 0, scaled = 0, chunks = 0;
+  long steps = 0, violating = 0, scaled = 0;
   double max_k = -1e300;
-  std::size_t next = 0;  // first row of the next chunk to submit
   for (double t = t0; t < t_end - 1e-12; t = t0 + static_cast<double>(steps) * dt) {
-    // submit every chunk issued at or before t
-    while (next < n_rows && t_policy[next] <= t + 1e-12) {
-      const std::size_t count = std::min(static_cast<std::size_t>(runner_config.chunk_size), n_rows - next);
-      for (std::size_t c = 0; c < count; ++c)
-        chunk.col(static_cast<Eigen::Index>(c)) = Eigen::Map<const Eigen::VectorXd>(actions->a[next + c].data(), dim);
-      runner.submit(t_policy[next], chunk.leftCols(static_cast<Eigen::Index>(count)));
-      ++chunks;
-      next += stride;
-    }
-    const RunnerStep r = runner.step(q, t, t, dq);
-    const Eigen::VectorXd& a = runner.jointAction();
+    const RunnerStep r = feed->step(q, t, dq);
+    const Eigen::VectorXd& a = feed->jointAction();
     std::string status = "ok";
     FilterStep sent = r.filter;
     if (o.unsafe) {
@@ -214,7 +260,7 @@ int replay(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   }
   if (auto e = detail::writeTextFileAtomic(o.output, csv.str()); !e.empty()) return fail(e.front().str());
   out << (o.unsafe ? "unfiltered" : "filtered") << " replay of " << o.actions << " at " << 1 / dt << " Hz\n";
-  out << "policy: " << policy_rate << " Hz, " << chunks << " chunks of " << runner_config.chunk_size << " ("
+  out << "policy: " << policy_rate << " Hz, " << feed->chunks() << " chunks of " << runner_config.chunk_size << " ("
       << runner_config.execute << " executed), " << toString(runner_config.interpolation) << '\n';
   out << "steps: " << steps << "\nmax k: " << max_k << "\nviolating steps (k > 0): " << violating
       << "\nscaled steps: " << scaled << "\nstatus:";

@@ -1,9 +1,15 @@
 #pragma once
 // `tangent filter replay`: run the filter over a recorded or scripted action sequence.
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "robot_cmd.hpp"
+#include "tangent/constraints/atacom_filter.hpp"
+#include "tangent/constraints/cartesian_policy.hpp"
+#include "tangent/constraints/constraint_set.hpp"
+#include "tangent/constraints/policy_runner.hpp"
 #include "tangent/core/diagnostic.hpp"
 
 namespace tangent::tools {
@@ -32,5 +38,50 @@ struct ReplayOptions {
 };
 // Returns the process exit code; one-line errors go to `err`, the summary to `out`.
 int replay(const ReplayOptions& options, std::ostream& out, std::ostream& err);
+
+// The robot (with its sphere cover) and the filter for `scene`, as `filter replay` and `live`
+// build them: the filter config (or the built-in defaults), the robot config's scene_links unless
+// the filter config gives them, `live_boxes` live box slots, at `rate_hz` (0: the config's).
+struct FilterSetup {
+  LoadedRobot robot;
+  std::unique_ptr<constraints::AtacomFilter> filter;
+};
+// Errors: one line per problem, each naming its file (or the filter config) and key.
+Result<FilterSetup> setupFilter(const std::string& robot, const std::string& config, const constraints::ConstraintSet& scene,
+                                double rate_hz, int live_boxes = 0);
+
+class ActionFeed;
+// --q0 (checked against the model) and the actions CSV as a feed for `filter`: what both
+// `filter replay` and `live` take from the command line; errors are one line each
+Result<std::pair<Eigen::VectorXd, ActionFeed>> loadPolicyInput(const ReplayOptions& options, constraints::AtacomFilter& filter,
+                                                                const constraints::RobotModel& model);
+
+// The actions CSV fed to a filter through a PolicyRunner, chunk by chunk, as ReplayOptions
+// describes (chunk, execute, policy rate, interpolation).
+class ActionFeed {
+ public:
+  // `filter` and `model` must outlive the feed
+  static Result<ActionFeed> create(ActionTable actions, const ReplayOptions& options, constraints::AtacomFilter& filter,
+                                   const constraints::RobotModel& model);
+  // submits every chunk issued at or before t, then one runner step
+  constraints::RunnerStep step(const Eigen::VectorXd& q, double t, Eigen::VectorXd& dq);
+  const Eigen::VectorXd& jointAction() const { return runner_->jointAction(); }
+  double start() const { return t_policy_.front(); }
+  double end() const { return end_; }
+  double policyRate() const { return policy_rate_; }
+  const constraints::PolicyRunnerConfig& config() const { return runner_->config(); }
+  long chunks() const { return chunks_; }
+
+ private:
+  ActionFeed() = default;
+  ActionTable actions_;
+  std::vector<double> t_policy_;
+  double policy_rate_ = 0, end_ = 0;
+  std::unique_ptr<constraints::CartesianPolicy> cartesian_;
+  std::unique_ptr<constraints::PolicyRunner> runner_;
+  Eigen::MatrixXd chunk_;
+  std::size_t next_ = 0, stride_ = 1;
+  long chunks_ = 0;
+};
 
 }  // namespace tangent::tools
