@@ -4,5 +4,5 @@
 # perception) is in tangent::constraints, which a control process links without this library,
 # OpenCV or PCL.
 tangent_add_library(live
-  SOURCES src/tracker.cpp src/live_perception.cpp
+  SOURCES src/tracker.cpp src/live_perception.cpp src/ingest.cpp
   PUBLIC tangent_constraints tangent_perception)

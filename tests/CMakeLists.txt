@@ -21,6 +21,7 @@ if(TANGENT_BUILD_TESTS)
       core/yaml_writer_test.cpp
       core/parallel_for_test.cpp
       core/triple_buffer_test.cpp
+      core/newest_slot_test.cpp
     LIBS tangent::core)
 
   tangent_add_test(constraints_tests
@@ -43,8 +44,14 @@ if(TANGENT_BUILD_TESTS)
       constraints/srdf_test.cpp
     LIBS tangent::constraints tangent::robot_tools urdfdom::urdfdom_model orocos-kdl)
 
+  # the snapshot hand-off on two threads; its own binary so that tools/tsan.sh builds it with
+  # ThreadSanitizer from the constraints libraries alone
+  tangent_add_test(live_handoff_tests
+    SOURCES constraints/live_handoff_test.cpp
+    LIBS tangent::constraints)
+
   tangent_add_test(live_tests
-    SOURCES live/tracker_test.cpp live/live_perception_test.cpp
+    SOURCES live/tracker_test.cpp live/live_perception_test.cpp live/ingest_test.cpp
     LIBS tangent::live)
 
   # its own binary: it defines malloc & co. to count every heap allocation (or, under a sanitizer,
@@ -224,6 +231,20 @@ if(TANGENT_BUILD_TESTS)
   add_test(NAME cli.live_realtime COMMAND ${TANGENT_BIN} live ${LIVE_DEMO} --realtime -o ${CMAKE_CURRENT_BINARY_DIR}/live_rt.csv)
   set_tests_properties(cli.live_realtime PROPERTIES PASS_REGULAR_EXPRESSION
     "on the wall clock.*control: hand-off \\+ step [0-9]+ us median.*true clearance \\(ground_truth.yaml\\): worst 0[.][0-9]+ m\n")
+  # the same scene pushed over the ingest socket by the reference sender (Python, numpy only)
+  add_test(NAME cli.live_ingest COMMAND sh -c
+    "sock=unix://${CMAKE_CURRENT_BINARY_DIR}/live_ingest.sock; out='${CMAKE_CURRENT_BINARY_DIR}/live_ingest.out'; \
+     '${TANGENT_BIN}' live --ingest \"$sock\" --scene '${PROJECT_SOURCE_DIR}/data/scenes/moving_box' --robot '${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml' \
+       --config '${PROJECT_SOURCE_DIR}/data/filters/pick_fr3.yaml' --q0 0.05,0.75,0,-1.75,0,2.5,0.785 --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_hold.csv' \
+       --duration 4 --wait 60 -o '${CMAKE_CURRENT_BINARY_DIR}/live_ingest.csv' > \"$out\" 2>&1 & pid=$!; \
+     /usr/bin/python3 '${PROJECT_SOURCE_DIR}/tools/python/tangent_send.py' '${PROJECT_SOURCE_DIR}/data/scenes/moving_box' --to \"$sock\" \
+       --realtime --stamp-now --connect-timeout 60 > /dev/null; wait $pid; rc=$?; cat \"$out\"; exit $rc")
+  set_tests_properties(cli.live_ingest PROPERTIES PASS_REGULAR_EXPRESSION
+    "ingest: 1 connections, 18 frame sets, 0 refused, 0 cut off, 0 closed for a bad header.*perception: 18 snapshots published.*status: [^\n]*ok=")
+  # the reference sender's own tests (its PNG decoder, the message layout, the command line)
+  add_test(NAME python.tangent_send COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.tangent_send PROPERTIES TIMEOUT 300)
   # a static scene has no capture times: refused with a line that says so
   add_test(NAME cli.live_needs_timestamps COMMAND sh -c
     "'${TANGENT_BIN}' live --replay '${PROJECT_SOURCE_DIR}/data/scenes/tabletop_small' --robot '${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml' --q0 0,0,0,-1.5,0,1.5,0 --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_hold.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/never_live.csv' 2>&1; test $? -eq 1 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/never_live.csv'")

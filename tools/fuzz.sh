@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_constraints fuzz_spheres fuzz_robot fuzz_scene fuzz_timestamps fuzz_intrinsics fuzz_calib)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_constraints fuzz_spheres fuzz_robot fuzz_scene fuzz_timestamps fuzz_intrinsics fuzz_calib fuzz_ingest)
 
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (bash tools/setup.sh installs it)" >&2; exit 1; }
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -28,7 +28,7 @@ cmake --build "$build_dir" -j "$jobs" --target "${targets[@]}"
 
 seeds=("$here/data/samples" "$here/data/samples/scene" "$here/data/robots/fr3"
        "$here/tests/constraints/testdata/malformed" "$here/tests/perception/testdata/malformed"
-       "$here/data/calib" "$here/tests/calib/testdata")
+       "$here/data/calib" "$here/tests/calib/testdata" "$here/tests/live/testdata/ingest")
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export LSAN_OPTIONS=suppressions=$here/tools/lsan.supp
@@ -36,10 +36,10 @@ for t in "${targets[@]}"; do
   corpus="$build_dir/corpus/$t"
   mkdir -p "$corpus" "$build_dir/artifacts"
   echo "fuzz.sh: $t for ${seconds}s"
-  # only the YAML and CSV files are seeds; URDFs and PNGs would only slow the start
+  # only the YAML, CSV and ingest message (.bin) files are seeds; URDFs and PNGs would only slow the start
   seed_dir="$build_dir/seeds"
   rm -rf "$seed_dir"; mkdir -p "$seed_dir"
-  for d in "${seeds[@]}"; do cp "$d"/*.yaml "$d"/*.csv "$seed_dir"/ 2>/dev/null || true; done
+  for d in "${seeds[@]}"; do cp "$d"/*.yaml "$d"/*.csv "$d"/*.bin "$seed_dir"/ 2>/dev/null || true; done
   log="$build_dir/$t.log"
   # the fuzzer's own exit status decides (a crash, leak, timeout or sanitizer report is non-zero)
   status=0

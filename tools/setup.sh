@@ -22,7 +22,7 @@ while [ $# -gt 0 ]; do
 done
 
 packages=(
-  build-essential cmake pkg-config git ca-certificates ccache python3
+  build-essential cmake pkg-config git ca-certificates ccache python3 python3-numpy
   libeigen3-dev libyaml-cpp-dev libcli11-dev
   libopencv-dev libpng-dev libpcl-dev libassimp-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   liborocos-kdl-dev

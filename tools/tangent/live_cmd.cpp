@@ -26,8 +26,10 @@
 #include "cli_common.hpp"
 #include "filter_cmd.hpp"
 #include "tangent/constraints/filter_config.hpp"
+#include "tangent/core/newest_slot.hpp"
 #include "tangent/core/triple_buffer.hpp"
 #include "tangent/core/yaml_writer.hpp"
+#include "tangent/live/ingest.hpp"
 #include "tangent/live/live_perception.hpp"
 #include "tangent/perception/images.hpp"
 #include "tangent/perception/pipeline.hpp"
@@ -41,6 +43,8 @@ using namespace tangent::constraints;
 
 struct LiveCmdOptions {
   std::string replay, robot, config, actions, q0, output;
+  std::string ingest, scene;  // --ingest ADDRESS with --scene (cameras and objects)
+  double duration_s = 0, wait_s = 30, max_message_mb = 256;
   double rate_hz = 1000, latency_s = 0.03, sync_tolerance_s = 0.02;
   bool realtime = false, no_tracking = false;
   int max_objects = 16, threads = 0;
@@ -109,25 +113,36 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+double unixNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   auto fail = [&](const std::string& why) {
     err << "tangent: error: " << why << '\n';
     return 1;
   };
-  auto scene = perception::readSceneDescription(o.replay);
+  const bool ingest = !o.ingest.empty();
+  if (ingest == !o.replay.empty()) return fail("give either --replay SCENE or --ingest ADDRESS (with --scene)");
+  if (ingest && o.scene.empty()) return fail("--ingest needs --scene: the scene.yaml of the cameras and objects");
+  const std::string scene_path = ingest ? o.scene : o.replay;
+  auto scene = perception::readSceneDescription(scene_path);
   if (!scene) return fail(scene.errors().front().str());
-  if (scene->stamps_s.empty())
+  if (!ingest && scene->stamps_s.empty())
     return fail(o.replay + ": the scene has no timestamps (scene.yaml `timestamps:`); live replay needs capture times");
-  // every view up front, so that replay speed is perception's, not the disk's
-  Progress loading(static_cast<int>(scene->frames.size() * scene->cameras.size()));
-  auto views = perception::loadViews(*scene, [&](std::size_t done, std::size_t, const std::string& what) {
-    loading.step(static_cast<int>(done), what);
-  });
-  if (!views) return fail(views.errors().front().str());
-  std::map<std::string, std::size_t> frame_index;
-  for (std::size_t f = 0; f < scene->frames.size(); ++f) frame_index[scene->frames[f]] = f;
-  std::vector<std::vector<perception::View>> by_frame(scene->frames.size());
-  for (auto& v : *views) by_frame[frame_index.at(v.frame)].push_back(std::move(v));
+  std::vector<std::vector<perception::View>> by_frame;
+  if (!ingest) {
+    // every view up front, so that replay speed is perception's, not the disk's
+    Progress loading(static_cast<int>(scene->frames.size() * scene->cameras.size()));
+    auto views = perception::loadViews(*scene, [&](std::size_t done, std::size_t, const std::string& what) {
+      loading.step(static_cast<int>(done), what);
+    });
+    if (!views) return fail(views.errors().front().str());
+    std::map<std::string, std::size_t> frame_index;
+    for (std::size_t f = 0; f < scene->frames.size(); ++f) frame_index[scene->frames[f]] = f;
+    by_frame.resize(scene->frames.size());
+    for (auto& v : *views) by_frame[frame_index.at(v.frame)].push_back(std::move(v));
+  }
   auto frameSet = [&](std::size_t f) {
     live::FrameSet set;
     set.sequence = static_cast<long long>(f);
@@ -146,7 +161,7 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   }
   live::LiveOptions live_options;
   live_options.pipeline.threads = o.threads;
-  live_options.pipeline.source_scene = o.replay;
+  live_options.pipeline.source_scene = scene_path;
   live_options.sync_tolerance_s = o.sync_tolerance_s;
   live_options.tracker.capacity = o.max_objects;
   live_options.tracker.estimate_velocity = !o.no_tracking;
@@ -155,16 +170,65 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   if (!created) return fail(created.errors().front().str());
   live::LivePerception perception = std::move(created).value();
 
-  // frame set 0 first: its table plane and workspace are the filter's fixed rows
+  // The first frame set: its table plane and workspace are the filter's fixed rows. For --ingest it
+  // is the first that comes over the socket and gives a snapshot; its capture time (Unix time, as
+  // the senders stamp) becomes time 0 of the run, so that every time below is on one clock.
   ConstraintSnapshot first(o.max_objects);
   std::vector<double> perception_ms;
-  const live::FrameOutcome outcome0 = perception.process(frameSet(0), &first);
-  if (outcome0.kind != live::FrameOutcome::Kind::kPublished)
-    return fail(o.replay + ": frame " + scene->frames[0] + ": " + toString(outcome0.kind) + " " + outcome0.error);
-  perception_ms.push_back(outcome0.total_ms);
+  NewestSlot<live::FrameSet> mailbox;  // the newest frame set waiting for perception: never a queue
+  std::optional<live::IngestServer> server;
+  std::thread source;
+  double base_s = 0;  // ingest: the first capture's Unix time
+  std::vector<std::string> ingest_log;
+  std::mutex ingest_log_mutex;
+  auto stopSource = [&] {
+    if (server) server->stop();
+    if (source.joinable()) source.join();
+    mailbox.close();
+  };
+  if (ingest) {
+    auto listening = live::IngestServer::listen(o.ingest, static_cast<std::size_t>(o.max_message_mb * (1 << 20)));
+    if (!listening) return fail(listening.message());
+    server.emplace(std::move(listening).value());
+    err << "tangent live: listening on " << o.ingest;
+    if (server->port()) err << " (port " << server->port() << ")";
+    err << std::endl;
+    source = std::thread([&] {
+      server->run(
+          *scene, [&](live::FrameSet&& set) { mailbox.put(std::move(set)); },
+          [&](const std::string& line) {
+            std::lock_guard<std::mutex> lock(ingest_log_mutex);
+            ingest_log.push_back(line);
+            std::cerr << "tangent live: " << line << std::endl;
+          });
+    });
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
+    for (;;) {
+      const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+      std::optional<live::FrameSet> set = left > 0 ? mailbox.take(left) : std::nullopt;
+      if (!set) {
+        stopSource();
+        char why[160];
+        std::snprintf(why, sizeof why, ": no usable frame set within %g s (--wait)", o.wait_s);
+        return fail(o.ingest + why);
+      }
+      const live::FrameOutcome r = perception.process(std::move(*set), &first);
+      perception_ms.push_back(r.total_ms);
+      if (r.kind == live::FrameOutcome::Kind::kPublished) break;
+      err << "tangent live: first frame set: " << toString(r.kind) << " " << r.error << '\n';
+    }
+    base_s = first.capture_time_s;
+    first.capture_time_s = 0;
+  } else {
+    const live::FrameOutcome outcome0 = perception.process(frameSet(0), &first);
+    if (outcome0.kind != live::FrameOutcome::Kind::kPublished)
+      return fail(o.replay + ": frame " + scene->frames[0] + ": " + toString(outcome0.kind) + " " + outcome0.error);
+    perception_ms.push_back(outcome0.total_ms);
+  }
   ConstraintSet fixed = perception.staticConstraints() ? *perception.staticConstraints() : ConstraintSet{};
   auto setup = setupFilter(o.robot, o.config, fixed, o.rate_hz, o.max_objects);
   if (!setup) {
+    stopSource();
     std::string lines;
     for (const auto& e : setup.errors()) lines += (lines.empty() ? "" : "\ntangent: error: ") + e.str();
     return fail(lines);
@@ -176,10 +240,15 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   policy.q0 = o.q0;
   policy.actions = o.actions;
   auto input = loadPolicyInput(policy, filter, model);
-  if (!input) return fail(input.errors().front().str());
+  if (!input) {
+    stopSource();
+    return fail(input.errors().front().str());
+  }
   const Eigen::VectorXd* q0 = &input->first;
   ActionFeed* feed = &input->second;
-  const auto truth = TruthBoxes::load(o.replay, *scene);
+  const auto truth = TruthBoxes::load(scene_path, *scene);
+  // ingest: time 0 is the first capture; the ground truth's clock is the recording's
+  const double truth_offset = ingest && !scene->stamps_s.empty() ? captureTime(0) : 0.0;
   // the robot's scene spheres, for the true clearance
   Kinematics kin(model);
   std::vector<std::tuple<int, Eigen::Vector3d, double>> spheres;
@@ -193,9 +262,11 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
 
   // the timeline: control steps from the first capture; frame sets arrive at their capture times
   const double dt = filter.config().dt_s;
-  const double t0 = captureTime(0);
-  // the actions are on the recording's clock (timestamps.csv), as the snapshots' capture times are
-  const double t_end = std::max(captureTime(scene->frames.size() - 1) + 0.1, feed->end());
+  // replay: the actions are on the recording's clock (timestamps.csv), as the capture times are;
+  // ingest: on the run's clock, 0 at the first capture
+  const double t0 = ingest ? 0.0 : captureTime(0);
+  const double t_end = ingest ? (o.duration_s > 0 ? o.duration_s : feed->end() + 0.1)
+                              : std::max(captureTime(scene->frames.size() - 1) + 0.1, feed->end());
   const auto steps_total = static_cast<long>(std::ceil((t_end - t0) / dt));
 
   std::ostringstream csv;
@@ -211,7 +282,7 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   std::map<std::string, long> counts, outcomes;
   std::vector<double> step_us;  // wall clock only: snapshot hand-off + filter step, per tick
   long late_ticks = 0;
-  long skipped = 0, published = 1, swaps = 0;
+  long skipped = 0, published = 1, swaps = 0, steps_run = steps_total;
   double worst_clearance = INFINITY, worst_age = 0;
   Eigen::VectorXd q = *q0, dq(n);
   auto writeRow = [&](double t, const RunnerStep& r, long long sequence) {
@@ -230,7 +301,7 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
       kin.update(q);
       for (std::size_t s = 0; s < spheres.size(); ++s)
         placed[s] = {kin.pointInBase(std::get<0>(spheres[s]), std::get<1>(spheres[s])), std::get<2>(spheres[s])};
-      const double c = truth->clearance(placed, t);
+      const double c = truth->clearance(placed, t + truth_offset);
       worst_clearance = std::min(worst_clearance, c);
       csv << ',' << c;
     }
@@ -238,7 +309,7 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   };
 
   TripleBuffer<ConstraintSnapshot> buffer{ConstraintSnapshot(o.max_objects)};
-  if (!o.realtime) {
+  if (!o.realtime && !ingest) {
     // virtual clock: frame set f arrives at its capture time; perception, when free, takes the
     // newest waiting set and publishes its snapshot --latency later
     std::optional<ConstraintSnapshot> in_flight = first;
@@ -279,46 +350,36 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
 
     }
   } else {
-    // wall clock: a camera thread releases the frame sets at their recorded times into a one-slot
-    // mailbox, the perception thread takes the newest, the control loop below reads snapshots
-    // through the triple buffer and never waits for either
+    // wall clock: a source thread (the recorded sets at their times, or the ingest server) puts
+    // frame sets into the one-slot mailbox, the perception thread takes the newest, and the control
+    // loop below reads snapshots through the triple buffer and never waits for either
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
-    auto now_s = [&] { return t0 + std::chrono::duration<double>(Clock::now() - start).count(); };
-    std::mutex mutex;
-    std::condition_variable ready;
-    std::optional<live::FrameSet> mailbox;
-    bool done = false;
-    std::atomic<long> skipped_rt{0}, published_rt{1};
+    // the control clock: replay, the recording's from its first capture; ingest, Unix time - base
+    const double start_s = ingest ? unixNow() - base_s : t0;
+    auto now_s = [&] { return start_s + std::chrono::duration<double>(Clock::now() - start).count(); };
+    std::atomic<long> published_rt{1};
     std::mutex outcome_mutex;
     buffer.writeSlot() = first;
-    std::thread camera([&] {
-      for (std::size_t f = 1; f < scene->frames.size(); ++f) {
-        std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
-                                                  std::chrono::duration<double>(captureTime(f) - t0)));
-        std::lock_guard<std::mutex> lock(mutex);
-        if (mailbox) ++skipped_rt;
-        mailbox = frameSet(f);
-        ready.notify_one();
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      done = true;
-      ready.notify_one();
-    });
+    if (!ingest) {
+      source = std::thread([&] {
+        for (std::size_t f = 1; f < scene->frames.size(); ++f) {
+          std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
+                                                    std::chrono::duration<double>(captureTime(f) - t0)));
+          mailbox.put(frameSet(f));
+        }
+        mailbox.close();
+      });
+    }
     std::thread perceive([&] {
-      // the first set was processed before the clock started: it is published after its latency
-      std::this_thread::sleep_for(std::chrono::duration<double>(o.latency_s));
+      // replay: the first set was processed before the clock started; it is published after its
+      // latency. ingest: it was processed as it came, so it is published at once
+      if (!ingest) std::this_thread::sleep_for(std::chrono::duration<double>(o.latency_s));
       buffer.publish();
       ConstraintSnapshot next = first;
       for (;;) {
-        std::optional<live::FrameSet> set;
-        {
-          std::unique_lock<std::mutex> lock(mutex);
-          ready.wait(lock, [&] { return mailbox.has_value() || done; });
-          if (!mailbox) return;
-          set = std::move(mailbox);
-          mailbox.reset();
-        }
+        std::optional<live::FrameSet> set = mailbox.take();
+        if (!set) return;
         const live::FrameOutcome r = perception.process(std::move(*set), &next);
         {
           std::lock_guard<std::mutex> lock(outcome_mutex);
@@ -326,17 +387,23 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
           perception_ms.push_back(r.total_ms);
         }
         if (r.kind == live::FrameOutcome::Kind::kPublished) {
-          buffer.writeSlot() = next;
+          ConstraintSnapshot& slot = buffer.writeSlot();
+          slot = next;
+          slot.capture_time_s -= base_s;  // onto the run's clock
           buffer.publish();
           ++published_rt;
         }
       }
     });
     long long sequence = -1;
-    step_us.reserve(static_cast<std::size_t>(steps_total));
-    for (long k = 0; k < steps_total; ++k) {
-      const double t = t0 + static_cast<double>(k) * dt;
-      const auto tick = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t - t0));
+    const double first_tick = now_s();
+    // ingest: --duration from the first tick (the first set may have come a while ago)
+    const double last_tick = ingest && o.duration_s > 0 ? first_tick + o.duration_s : t_end;
+    const auto steps = static_cast<long>(std::ceil((last_tick - first_tick) / dt));
+    step_us.reserve(static_cast<std::size_t>(std::max(0L, steps)));
+    for (long k = 0; k < steps; ++k) {
+      const double t = first_tick + static_cast<double>(k) * dt;
+      const auto tick = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t - start_s));
       std::this_thread::sleep_until(tick);
       const auto woke = Clock::now();
       if (woke - tick > std::chrono::duration<double>(dt)) ++late_ticks;  // a whole period behind
@@ -352,15 +419,25 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
       writeRow(t, r, sequence);
       q += dt * dq;
     }
-    camera.join();
+    steps_run = steps;
+    stopSource();
     perceive.join();
-    skipped = skipped_rt;
+    skipped = mailbox.skipped();
     published = published_rt;
   }
   if (auto e = detail::writeTextFileAtomic(o.output, csv.str()); !e.empty()) return fail(e.front().str());
-  char line[160];
-  out << "live replay of " << o.replay << " (" << scene->frames.size() << " frame sets, " << scene->cameras.size()
-      << " cameras) " << (o.realtime ? "on the wall clock" : "on a virtual clock") << ", filter at " << 1 / dt << " Hz\n";
+  char line[200];
+  if (ingest) {
+    const live::IngestStats& st = server->stats();
+    out << "live from " << o.ingest << " (" << scene->cameras.size() << " cameras) on the wall clock, filter at " << 1 / dt
+        << " Hz\n";
+    std::snprintf(line, sizeof line, "ingest: %ld connections, %ld frame sets, %ld refused, %ld cut off, %ld closed for a bad header, %.1f MB\n",
+                  st.connections, st.messages, st.refused, st.cut_off, st.closed_for_bad_header, static_cast<double>(st.bytes) / 1e6);
+    out << line;
+  } else {
+    out << "live replay of " << o.replay << " (" << scene->frames.size() << " frame sets, " << scene->cameras.size()
+        << " cameras) " << (o.realtime ? "on the wall clock" : "on a virtual clock") << ", filter at " << 1 / dt << " Hz\n";
+  }
   std::snprintf(line, sizeof line, "perception: %ld snapshots published, %ld frame sets skipped while busy; %.1f ms median, %.1f ms max per set\n",
                 published, skipped, median(perception_ms), *std::max_element(perception_ms.begin(), perception_ms.end()));
   out << line;
@@ -376,7 +453,7 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
                   sorted[sorted.size() / 2], sorted[sorted.size() * 99 / 100], sorted.back(), late_ticks);
     out << line;
   }
-  out << "steps: " << steps_total << "\nstatus:";
+  out << "steps: " << steps_run << "\nstatus:";
   for (const auto& [s, c] : counts) out << ' ' << s << '=' << c;
   out << '\n';
   if (truth) {
@@ -391,8 +468,17 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
 void addLiveCommand(CLI::App& app) {
   auto* live = app.add_subcommand("live", "Live mode: frame sets -> perception -> constraint snapshots -> the filter at control rate");
   auto o = std::make_shared<LiveCmdOptions>();
-  live->add_option("--replay", o->replay, "a recorded scene folder with timestamps.csv (tangent render makes moving ones)")
-      ->required();
+  live->add_option("--replay", o->replay, "a recorded scene folder with timestamps.csv (tangent render makes moving ones)");
+  live->add_option("--ingest", o->ingest,
+                   "receive frame sets on tcp://HOST:PORT or unix:///PATH (live/README.md#the-ingest-message; "
+                   "tools/python/tangent_send.py sends a recorded scene)");
+  live->add_option("--scene", o->scene, "with --ingest: the scene.yaml (or folder) of the cameras and objects");
+  live->add_option("--duration", o->duration_s, "with --ingest: seconds to run the filter (default: the actions' span)")
+      ->check(finiteRange(0.0, 1e6));
+  live->add_option("--wait", o->wait_s, "with --ingest: seconds to wait for the first usable frame set (default 30)")
+      ->check(finiteRange(0.0, 1e6));
+  live->add_option("--max-message", o->max_message_mb, "with --ingest: largest message in MiB (default 256)")
+      ->check(finiteRange(0.001, 4095.0));
   live->add_option("--robot", o->robot, "robot config with a sphere cover")->required();
   live->add_option("--config", o->config, "filter config (tangent/filter YAML; its perception: limits); default: built-in");
   live->add_option("--q0", o->q0, "initial joint positions \"q1,...,qn\"")->required();
