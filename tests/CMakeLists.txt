@@ -227,11 +227,15 @@ if(TANGENT_BUILD_TESTS)
     "'${TANGENT_BIN}' live ${LIVE_DEMO_SH} -o '${CMAKE_CURRENT_BINARY_DIR}/live_csv.csv' > /dev/null 2>&1 && head -1 '${CMAKE_CURRENT_BINARY_DIR}/live_csv.csv' && sed -n 2p '${CMAKE_CURRENT_BINARY_DIR}/live_csv.csv' | cut -d, -f23-")
   set_tests_properties(cli.live_csv PROPERTIES PASS_REGULAR_EXPRESSION
     "^${REPLAY_CSV_HEADER},perception_age_s,perception_inflation_m,snapshot,true_clearance_m\n[-0-9.e]+,stale,[^\n]*,inf,0,-1,[0-9.e]+\n$")
-  # the same on three threads against the wall clock
+  # the same on three threads against the wall clock: it runs and reports its control timing and
+  # clearance; the clearance itself is checked by the virtual-clock run above, because on the wall
+  # clock it depends on how fast this machine perceives (a sanitizer build is 5x slower)
   add_test(NAME cli.live_realtime COMMAND ${TANGENT_BIN} live ${LIVE_DEMO} --realtime -o ${CMAKE_CURRENT_BINARY_DIR}/live_rt.csv)
   set_tests_properties(cli.live_realtime PROPERTIES PASS_REGULAR_EXPRESSION
-    "on the wall clock.*control: hand-off \\+ step [0-9]+ us median.*true clearance \\(ground_truth.yaml\\): worst 0[.][0-9]+ m\n")
-  # the same scene pushed over the ingest socket by the reference sender (Python, numpy only)
+    "on the wall clock.*perception: [0-9]+ snapshots published.*control: hand-off \\+ step [0-9]+ us median.*status: [^\n]*ok=[0-9]+.*true clearance \\(ground_truth.yaml\\): worst -?[0-9.]+ m")
+  # the same scene pushed over the ingest socket by the reference sender (Python, numpy only): every
+  # frame set arrives whole; how many perception publishes depends on its speed (it skips to the
+  # newest when it falls behind, as under the sanitizers), so only the count of received sets is exact
   add_test(NAME cli.live_ingest COMMAND sh -c
     "sock=unix://${CMAKE_CURRENT_BINARY_DIR}/live_ingest.sock; out='${CMAKE_CURRENT_BINARY_DIR}/live_ingest.out'; \
      '${TANGENT_BIN}' live --ingest \"$sock\" --scene '${PROJECT_SOURCE_DIR}/data/scenes/moving_box' --robot '${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml' \
@@ -240,7 +244,7 @@ if(TANGENT_BUILD_TESTS)
      /usr/bin/python3 '${PROJECT_SOURCE_DIR}/tools/python/tangent_send.py' '${PROJECT_SOURCE_DIR}/data/scenes/moving_box' --to \"$sock\" \
        --realtime --stamp-now --connect-timeout 60 > /dev/null; wait $pid; rc=$?; cat \"$out\"; exit $rc")
   set_tests_properties(cli.live_ingest PROPERTIES PASS_REGULAR_EXPRESSION
-    "ingest: 1 connections, 18 frame sets, 0 refused, 0 cut off, 0 closed for a bad header.*perception: 18 snapshots published.*status: [^\n]*ok=")
+    "ingest: 1 connections, 18 frame sets, 0 refused, 0 cut off, 0 closed for a bad header.*perception: [0-9]+ snapshots published.*status: [^\n]*ok=")
   # the reference sender's own tests (its PNG decoder, the message layout, the command line)
   add_test(NAME python.tangent_send COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
