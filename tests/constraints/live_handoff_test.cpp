@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include "../common/scenarios.hpp"
@@ -28,8 +29,10 @@ TEST(LiveHandoff, TheControlThreadTakesWholeNewerSnapshotsWhilePerceptionPublish
       AtacomFilter::create(RowSet::build(robot.model, robot.cover, scene, options).value(), pickPreset(robot.model)).value();
   TripleBuffer<ConstraintSnapshot> buffer{ConstraintSnapshot(4)};
   std::atomic<bool> done{false};
+  std::atomic<long> control_steps{0};
   constexpr long kSnapshots = 3000;
   std::thread perception([&] {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     for (long s = 0; s < kSnapshots; ++s) {
       ConstraintSnapshot& slot = buffer.writeSlot();
       slot.sequence = s;
@@ -44,7 +47,9 @@ TEST(LiveHandoff, TheControlThreadTakesWholeNewerSnapshotsWhilePerceptionPublish
         box.velocity_mps = Eigen::Vector3d(1e-6 * static_cast<double>(s), 0, 0);
       }
       buffer.publish();
-      if (s % 16 == 0) std::this_thread::yield();
+      // keep pace with the control thread (a step per 4 snapshots at least), so that the two
+      // interleave whatever the scheduler does; a failed control loop must not leave this waiting
+      while (control_steps.load() < s / 4 && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
     }
     done = true;
   });
@@ -68,7 +73,7 @@ TEST(LiveHandoff, TheControlThreadTakesWholeNewerSnapshotsWhilePerceptionPublish
     const double now = filter.snapshotCaptureTime() + 0.01;
     const FilterStep r = filter.step(q, a, StepTimes{now, now, now}, dq);
     ASSERT_NE(r.status, FilterStatus::kInvalid);
-    ++steps;
+    control_steps.store(++steps);
   }
   perception.join();
   EXPECT_EQ(last, kSnapshots - 1) << "the newest is always taken in the end";
