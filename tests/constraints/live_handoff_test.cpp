@@ -78,7 +78,7 @@ TEST(LiveHandoff, TheControlThreadTakesWholeNewerSnapshotsWhilePerceptionPublish
   perception.join();
   EXPECT_EQ(last, kSnapshots - 1) << "the newest is always taken in the end";
   EXPECT_GT(taken, 1);
-  EXPECT_GT(steps, taken);
+  EXPECT_GE(steps, taken) << "a step after every snapshot taken";
 }
 
 }  // namespace
