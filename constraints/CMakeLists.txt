@@ -17,6 +17,7 @@ tangent_add_library(constraints
     src/atacom.cpp
     src/rows.cpp
     src/snapshot.cpp
+    src/robot_link.cpp
     src/atacom_filter.cpp
     src/filter_config.cpp
     src/cartesian_policy.cpp

@@ -37,6 +37,7 @@ if(TANGENT_BUILD_TESTS)
       constraints/atacom_test.cpp
       constraints/rows_test.cpp
       constraints/snapshot_test.cpp
+      constraints/robot_link_test.cpp
       constraints/atacom_filter_test.cpp
       constraints/filter_config_test.cpp
       constraints/cartesian_policy_test.cpp
@@ -245,6 +246,17 @@ if(TANGENT_BUILD_TESTS)
        --realtime --stamp-now --connect-timeout 60 > /dev/null; wait $pid; rc=$?; cat \"$out\"; exit $rc")
   set_tests_properties(cli.live_ingest PROPERTIES PASS_REGULAR_EXPRESSION
     "ingest: 1 connections, 18 frame sets, 0 refused, 0 cut off, 0 closed for a bad header.*perception: [0-9]+ snapshots published.*status: [^\n]*ok=")
+  # a robot process on the robot link (tools/python/tangent_robot.py, a simulated FR3 at 500 Hz holding
+  # still) while the replay's box slides into it: every request answered, the true box kept clear
+  add_test(NAME cli.live_serve COMMAND sh -c
+    "out='${CMAKE_CURRENT_BINARY_DIR}/live_serve.out'; \
+     '${TANGENT_BIN}' live --replay '${PROJECT_SOURCE_DIR}/data/scenes/moving_box' --realtime --serve udp://127.0.0.1:47611 \
+       --robot '${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml' --config '${PROJECT_SOURCE_DIR}/data/filters/pick_fr3.yaml' \
+       --duration 2.5 -o '${CMAKE_CURRENT_BINARY_DIR}/live_serve.csv' > \"$out\" 2>&1 & pid=$!; \
+     /usr/bin/python3 '${PROJECT_SOURCE_DIR}/tools/python/tangent_robot.py' --to udp://127.0.0.1:47611 \
+       --q0 0.05,0.75,0,-1.75,0,2.5,0.785 --rate 500 --duration 1.3 --connect-timeout 60; wait $pid; rc=$?; cat \"$out\"; exit $rc")
+  set_tests_properties(cli.live_serve PROPERTIES PASS_REGULAR_EXPRESSION
+    "^[0-9]+ replies, 0 timeouts; status [^\n]*ok=[0-9]+[^\n]*round trip p50 [0-9]+ us.*robot link: [0-9]+ requests answered, 0 malformed.*true clearance \\(ground_truth.yaml\\): worst -?[0-9.]+ m")
   # the reference sender's own tests (its PNG decoder, the message layout, the command line)
   add_test(NAME python.tangent_send COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_constraints fuzz_spheres fuzz_robot fuzz_scene fuzz_timestamps fuzz_intrinsics fuzz_calib fuzz_ingest)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_constraints fuzz_spheres fuzz_robot fuzz_scene fuzz_timestamps fuzz_intrinsics fuzz_calib fuzz_ingest fuzz_robot_link)
 
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (bash tools/setup.sh installs it)" >&2; exit 1; }
 jobs=$(nproc 2>/dev/null || echo 2)

@@ -26,6 +26,7 @@
 #include "cli_common.hpp"
 #include "filter_cmd.hpp"
 #include "tangent/constraints/filter_config.hpp"
+#include "tangent/constraints/robot_link.hpp"
 #include "tangent/core/newest_slot.hpp"
 #include "tangent/core/triple_buffer.hpp"
 #include "tangent/core/yaml_writer.hpp"
@@ -44,6 +45,7 @@ using namespace tangent::constraints;
 struct LiveCmdOptions {
   std::string replay, robot, config, actions, q0, output;
   std::string ingest, scene;  // --ingest ADDRESS with --scene (cameras and objects)
+  std::string serve;          // --serve udp://HOST:PORT: the robot link instead of --actions
   double duration_s = 0, wait_s = 30, max_message_mb = 256;
   double rate_hz = 1000, latency_s = 0.03, sync_tolerance_s = 0.02;
   bool realtime = false, no_tracking = false;
@@ -125,6 +127,9 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   const bool ingest = !o.ingest.empty();
   if (ingest == !o.replay.empty()) return fail("give either --replay SCENE or --ingest ADDRESS (with --scene)");
   if (ingest && o.scene.empty()) return fail("--ingest needs --scene: the scene.yaml of the cameras and objects");
+  const bool serve = !o.serve.empty();
+  if (serve && !ingest && !o.realtime) return fail("--serve runs on the wall clock: give --realtime (or --ingest)");
+  if (!serve && (o.actions.empty() || o.q0.empty())) return fail("give --actions and --q0 (or --serve for a robot process)");
   const std::string scene_path = ingest ? o.scene : o.replay;
   auto scene = perception::readSceneDescription(scene_path);
   if (!scene) return fail(scene.errors().front().str());
@@ -134,8 +139,8 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   if (!ingest) {
     // every view up front, so that replay speed is perception's, not the disk's
     Progress loading(static_cast<int>(scene->frames.size() * scene->cameras.size()));
-    auto views = perception::loadViews(*scene, [&](std::size_t done, std::size_t, const std::string& what) {
-      loading.step(static_cast<int>(done), what);
+    auto views = perception::loadViews(*scene, [&](std::size_t done, std::size_t total, const std::string& what) {
+      if (done < total) loading.step(static_cast<int>(done), what);
     });
     if (!views) return fail(views.errors().front().str());
     std::map<std::string, std::size_t> frame_index;
@@ -179,8 +184,6 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   std::optional<live::IngestServer> server;
   std::thread source;
   double base_s = 0;  // ingest: the first capture's Unix time
-  std::vector<std::string> ingest_log;
-  std::mutex ingest_log_mutex;
   auto stopSource = [&] {
     if (server) server->stop();
     if (source.joinable()) source.join();
@@ -196,11 +199,7 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
     source = std::thread([&] {
       server->run(
           *scene, [&](live::FrameSet&& set) { mailbox.put(std::move(set)); },
-          [&](const std::string& line) {
-            std::lock_guard<std::mutex> lock(ingest_log_mutex);
-            ingest_log.push_back(line);
-            std::cerr << "tangent live: " << line << std::endl;
-          });
+          [&](const std::string& line) { std::cerr << "tangent live: " << line << std::endl; });
     });
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
     for (;;) {
@@ -217,8 +216,10 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
       if (r.kind == live::FrameOutcome::Kind::kPublished) break;
       err << "tangent live: first frame set: " << toString(r.kind) << " " << r.error << '\n';
     }
-    base_s = first.capture_time_s;
-    first.capture_time_s = 0;
+    if (!serve) {  // time 0 of the run; with --serve everything stays on Unix time, the robot's clock
+      base_s = first.capture_time_s;
+      first.capture_time_s = 0;
+    }
   } else {
     const live::FrameOutcome outcome0 = perception.process(frameSet(0), &first);
     if (outcome0.kind != live::FrameOutcome::Kind::kPublished)
@@ -239,16 +240,32 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   ReplayOptions policy = o.policy;
   policy.q0 = o.q0;
   policy.actions = o.actions;
-  auto input = loadPolicyInput(policy, filter, model);
-  if (!input) {
-    stopSource();
-    return fail(input.errors().front().str());
+  std::optional<std::pair<Eigen::VectorXd, ActionFeed>> input;
+  if (!serve) {
+    auto loaded = loadPolicyInput(policy, filter, model);
+    if (!loaded) {
+      stopSource();
+      return fail(loaded.errors().front().str());
+    }
+    input.emplace(std::move(loaded).value());
   }
-  const Eigen::VectorXd* q0 = &input->first;
-  ActionFeed* feed = &input->second;
+  std::optional<RobotLinkServer> robot_link;
+  if (serve) {
+    auto bound = RobotLinkServer::bind(o.serve, n);
+    if (!bound) {
+      stopSource();
+      return fail(bound.message());
+    }
+    robot_link.emplace(std::move(bound).value());
+    err << "tangent live: serving the robot link on " << o.serve << " (port " << robot_link->port() << ")" << std::endl;
+  }
+  const Eigen::VectorXd q0 = input ? input->first : Eigen::VectorXd::Zero(n);
+  ActionFeed* feed = input ? &input->second : nullptr;
   const auto truth = TruthBoxes::load(scene_path, *scene);
   // ingest: time 0 is the first capture; the ground truth's clock is the recording's
-  const double truth_offset = ingest && !scene->stamps_s.empty() ? captureTime(0) : 0.0;
+  // (recording time = control time + truth_offset; set again below for --serve, on Unix time)
+  double truth_offset = ingest && !scene->stamps_s.empty() ? captureTime(0) : 0.0;
+  if (serve && ingest) truth_offset = (scene->stamps_s.empty() ? 0.0 : captureTime(0)) - first.capture_time_s;
   // the robot's scene spheres, for the true clearance
   Kinematics kin(model);
   std::vector<std::tuple<int, Eigen::Vector3d, double>> spheres;
@@ -265,8 +282,9 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   // replay: the actions are on the recording's clock (timestamps.csv), as the capture times are;
   // ingest: on the run's clock, 0 at the first capture
   const double t0 = ingest ? 0.0 : captureTime(0);
-  const double t_end = ingest ? (o.duration_s > 0 ? o.duration_s : feed->end() + 0.1)
-                              : std::max(captureTime(scene->frames.size() - 1) + 0.1, feed->end());
+  const double feed_end = feed ? feed->end() : 0.0;
+  const double t_end = ingest ? (o.duration_s > 0 ? o.duration_s : feed_end + 0.1)
+                              : std::max(captureTime(scene->frames.size() - 1) + 0.1, feed_end);
   const auto steps_total = static_cast<long>(std::ceil((t_end - t0) / dt));
 
   std::ostringstream csv;
@@ -284,9 +302,9 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   long late_ticks = 0;
   long skipped = 0, published = 1, swaps = 0, steps_run = steps_total;
   double worst_clearance = INFINITY, worst_age = 0;
-  Eigen::VectorXd q = *q0, dq(n);
+  Eigen::VectorXd q = q0, dq(n), a_served(n);
   auto writeRow = [&](double t, const RunnerStep& r, long long sequence) {
-    const Eigen::VectorXd& a = feed->jointAction();
+    const Eigen::VectorXd& a = feed ? feed->jointAction() : a_served;
     ++counts[toString(r.filter.status)];
     csv << t;
     for (int j = 0; j < n; ++j) csv << ',' << q[j];
@@ -356,7 +374,13 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     // the control clock: replay, the recording's from its first capture; ingest, Unix time - base
-    const double start_s = ingest ? unixNow() - base_s : t0;
+    // with --serve the robot's clock, Unix time: a replay's capture times are moved onto it
+    const double start_s = serve ? unixNow() : ingest ? unixNow() - base_s : t0;
+    if (serve && !ingest) {
+      base_s = t0 - start_s;
+      truth_offset = t0 - start_s;
+      first.capture_time_s -= base_s;
+    }
     auto now_s = [&] { return start_s + std::chrono::duration<double>(Clock::now() - start).count(); };
     std::atomic<long> published_rt{1};
     std::mutex outcome_mutex;
@@ -396,10 +420,53 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
       }
     });
     long long sequence = -1;
+    // the control thread's only contact with perception: swap in the newest snapshot, if any
+    auto takeNewest = [&] {
+      if (!buffer.fresh()) return;
+      const ConstraintSnapshot& s = buffer.latest();
+      filter.setSnapshot(s);
+      sequence = s.sequence;
+      ++swaps;
+    };
+    if (serve) {
+      // one filter step per robot request; the run ends after --duration, or 1 s after the robot's
+      // last request (--wait for its first)
+      const auto begun = Clock::now();
+      auto last_request = Clock::now();
+      bool any = false;
+      for (;;) {
+        const auto now_c = Clock::now();
+        if (o.duration_s > 0 && now_c - begun > std::chrono::duration<double>(o.duration_s)) break;
+        if (o.duration_s <= 0 && now_c - last_request > std::chrono::duration<double>(any ? 1.0 : o.wait_s)) break;
+        robot_link->serveOne(0.05, [&](const RobotRequest& request, RobotReply& reply) {
+          const auto woke = Clock::now();
+          takeNewest();
+          const double now = now_s();
+          RunnerStep r;
+          r.filter = filter.step(request.q, request.dq_policy, StepTimes{now, request.action_time_s, request.state_time_s},
+                                 reply.dq_safe);
+          reply.status = r.filter.status;
+          reply.stale_inputs = r.filter.stale_inputs;
+          reply.k_max = r.filter.k_max;
+          reply.k_max_row = r.filter.k_max_row;
+          reply.perception_age_s = r.filter.perception_age_s;
+          reply.filter_time_s = now;
+          reply.touching = r.filter.touching_rows;
+          step_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - woke).count());
+          q = request.q;
+          a_served = request.dq_policy;
+          dq = reply.dq_safe;
+          writeRow(now, r, sequence);
+          last_request = Clock::now();
+          any = true;
+        });
+      }
+      steps_run = robot_link->served();
+    }
     const double first_tick = now_s();
     // ingest: --duration from the first tick (the first set may have come a while ago)
     const double last_tick = ingest && o.duration_s > 0 ? first_tick + o.duration_s : t_end;
-    const auto steps = static_cast<long>(std::ceil((last_tick - first_tick) / dt));
+    const auto steps = serve ? 0L : static_cast<long>(std::ceil((last_tick - first_tick) / dt));
     step_us.reserve(static_cast<std::size_t>(std::max(0L, steps)));
     for (long k = 0; k < steps; ++k) {
       const double t = first_tick + static_cast<double>(k) * dt;
@@ -407,19 +474,14 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
       std::this_thread::sleep_until(tick);
       const auto woke = Clock::now();
       if (woke - tick > std::chrono::duration<double>(dt)) ++late_ticks;  // a whole period behind
-      if (buffer.fresh()) {
-        const ConstraintSnapshot& s = buffer.latest();
-        filter.setSnapshot(s);
-        sequence = s.sequence;
-        ++swaps;
-      }
+      takeNewest();
       const double now = now_s();
       const RunnerStep r = feed->step(q, now, dq);
       step_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - woke).count());
       writeRow(t, r, sequence);
       q += dt * dq;
     }
-    steps_run = steps;
+    if (!serve) steps_run = steps;
     stopSource();
     perceive.join();
     skipped = mailbox.skipped();
@@ -453,6 +515,11 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
                   sorted[sorted.size() / 2], sorted[sorted.size() * 99 / 100], sorted.back(), late_ticks);
     out << line;
   }
+  if (robot_link) {
+    std::snprintf(line, sizeof line, "robot link: %ld requests answered, %ld malformed datagrams ignored\n", robot_link->served(),
+                  robot_link->malformed());
+    out << line;
+  }
   out << "steps: " << steps_run << "\nstatus:";
   for (const auto& [s, c] : counts) out << ' ' << s << '=' << c;
   out << '\n';
@@ -473,7 +540,7 @@ void addLiveCommand(CLI::App& app) {
                    "receive frame sets on tcp://HOST:PORT or unix:///PATH (live/README.md#the-ingest-message; "
                    "tools/python/tangent_send.py sends a recorded scene)");
   live->add_option("--scene", o->scene, "with --ingest: the scene.yaml (or folder) of the cameras and objects");
-  live->add_option("--duration", o->duration_s, "with --ingest: seconds to run the filter (default: the actions' span)")
+  live->add_option("--duration", o->duration_s, "with --ingest or --serve: seconds to run the filter (default: the actions' span; --serve: until the robot is silent for 1 s)")
       ->check(finiteRange(0.0, 1e6));
   live->add_option("--wait", o->wait_s, "with --ingest: seconds to wait for the first usable frame set (default 30)")
       ->check(finiteRange(0.0, 1e6));
@@ -481,9 +548,11 @@ void addLiveCommand(CLI::App& app) {
       ->check(finiteRange(0.001, 4095.0));
   live->add_option("--robot", o->robot, "robot config with a sphere cover")->required();
   live->add_option("--config", o->config, "filter config (tangent/filter YAML; its perception: limits); default: built-in");
-  live->add_option("--q0", o->q0, "initial joint positions \"q1,...,qn\"")->required();
-  live->add_option("--actions", o->actions, "CSV: t,a_0..a_{n-1} (rad/s) or t,vx,vy (m/s); t on the recording's clock")
-      ->required();
+  live->add_option("--q0", o->q0, "initial joint positions \"q1,...,qn\" (not with --serve)");
+  live->add_option("--actions", o->actions, "CSV: t,a_0..a_{n-1} (rad/s) or t,vx,vy (m/s); t on the recording's clock (not with --serve)");
+  live->add_option("--serve", o->serve,
+                   "answer a robot process over the robot link instead (udp://HOST:PORT; constraints/README.md#the-robot-link; "
+                   "tools/python/tangent_robot.py is a client)");
   live->add_option("--rate", o->rate_hz, "control rate (Hz), default 1000")->check(finiteRange(1.0, 20000.0));
   live->add_option("--latency", o->latency_s, "virtual clock: perception time per frame set (s), default 0.03")
       ->check(finiteRange(0.0, 10.0));
