@@ -74,6 +74,7 @@ SnapshotProblem AtacomFilter::setSnapshot(const ConstraintSnapshot& snapshot, in
   if (problem != SnapshotProblem::kOk) return problem;
   has_snapshot_ = true;
   capture_time_s_ = snapshot.capture_time_s;
+  untracked_ = snapshot.untracked;
   return SnapshotProblem::kOk;
 }
 
@@ -101,6 +102,8 @@ FilterStep AtacomFilter::step(const Eigen::Ref<const Eigen::VectorXd>& q, const 
     // rather than pushed around by an ever larger box
     const double age = has_snapshot_ ? now - capture_time_s_ : std::numeric_limits<double>::infinity();
     if (!has_snapshot_ || tooOld(age, config_.perception_brake_s)) out.stale_inputs |= kStalePerception;
+    // an obstacle without a slot is in no row: nothing keeps the arm off it
+    if (has_snapshot_ && untracked_ != 0) out.stale_inputs |= kPerceptionIncomplete;
     const double a = has_snapshot_ ? std::clamp(age, 0.0, config_.perception_brake_s) : 0.0;
     LiveTiming timing;
     timing.extrapolate_s = std::min(a, config_.perception_trust_s);

@@ -2,7 +2,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <climits>
 #include <cstdio>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace tangent::live {
 
@@ -14,6 +19,31 @@ const char* toString(FrameOutcome::Kind kind) {
     case FrameOutcome::Kind::kPipelineFailed: return "pipeline failed";
   }
   return "?";
+}
+
+namespace {
+// under a sanitizer its allocator serves malloc, not glibc's, and mallopt changes nothing
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitizerAllocator = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+constexpr bool kSanitizerAllocator = true;
+#else
+constexpr bool kSanitizerAllocator = false;
+#endif
+#else
+constexpr bool kSanitizerAllocator = false;
+#endif
+}  // namespace
+
+bool retainFreedMemory() {
+  if (kSanitizerAllocator) return false;
+#if defined(__GLIBC__)
+  // mallopt returns 1 on success
+  return mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, INT_MAX) == 1;
+#else
+  return false;
+#endif
 }
 
 Result<LivePerception> LivePerception::create(const perception::SceneDescription& scene, const LiveOptions& options) {
@@ -32,8 +62,10 @@ Result<LivePerception> LivePerception::create(const perception::SceneDescription
   if (!(std::isfinite(t.object_speed_max_mps) && t.object_speed_max_mps >= 0))
     fail("tracker.object_speed_max_mps", "must be finite and >= 0");
   if (!errors.empty()) return errors;
+  if (options.retain_freed_memory) retainFreedMemory();
   LivePerception live(scene, options);
   live.last_pose_.assign(scene.cameras.size(), std::nullopt);
+  live.cache_ = perception::makePipelineCache(scene);
   return live;
 }
 
@@ -106,7 +138,7 @@ FrameOutcome LivePerception::process(FrameSet frames, constraints::ConstraintSna
     out.kind = FrameOutcome::Kind::kOutOfOrder;
     return out;
   }
-  auto result = perception::runScenePipeline(scene, views, options_.pipeline);
+  auto result = perception::runScenePipeline(scene, views, options_.pipeline, &cache_);
   out.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   if (!result) {
     out.kind = FrameOutcome::Kind::kPipelineFailed;

@@ -151,6 +151,7 @@ TrackerUpdate BoxTracker::update(const std::vector<constraints::Box>& boxes, dou
   snapshot->boxes.resize(tracks_.size());
   snapshot->capture_time_s = capture_time_s;
   snapshot->sequence = sequence;
+  snapshot->untracked = u.overflow;  // the filter brakes while obstacles are missing from it
   for (std::size_t s = 0; s < tracks_.size(); ++s) {
     Track& track = tracks_[s];
     constraints::LiveBox& out = snapshot->boxes[s];

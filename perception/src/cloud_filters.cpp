@@ -226,9 +226,11 @@ class KdTree {
 // within one cell width of a query lies in the 27 cells around the query's cell, so when k of
 // them are that close they are its k nearest. Voxel centroids on a surface are several per cell of
 // 2.5 voxels, so nearly every query ends there, and the 27 cells around a cell are looked up once
-// for all its points. A query with fewer than k points that close (a sparse part of the cloud,
-// an isolated point) is answered by `fallback` (the k-d tree): walking shells of cells outwards
-// instead, as this grid once did, visited every empty cell out to an isolated point's neighbours.
+// for all its points. A query with fewer than k points that close looks in the 125 cells around
+// its cell, which hold every point within two cell widths (the rim of a surface); one with fewer
+// than k even there (a sparse part of the cloud, an isolated point) is answered by `fallback`
+// (the k-d tree): walking shells of cells further out, as this grid once did, visited every
+// empty cell out to an isolated point's neighbours.
 // The points are sorted by cell (a stable radix sort of the packed cell coordinates).
 class GridKnn {
  public:
@@ -289,48 +291,36 @@ class GridKnn {
 
   // For every point, the sum of the square roots of the k smallest squared distances from it
   // (itself included), into (*sums)[point]; fallback(i) gives it for input point i when fewer
-  // than k points are within one cell width.
+  // than k points are within two cell widths.
+  // Per cell, the points of the 27 cells around it are copied once into one array per
+  // coordinate, so that the distances of each query are a loop the compiler vectorises. A query
+  // with fewer than k of them within one cell width looks at the 125 cells around its cell
+  // (every point within two cell widths lies in them) before the fallback: points at the rim of
+  // a surface have their k nearest just beyond one cell width, and building the k-d tree for
+  // the whole cloud because of them was a fifth of the cleaning.
   template <typename Fallback>
   void sumsOfNearest(std::size_t k, const Fallback& fallback, std::vector<double>* sums) const {
     sums->assign(order_.size(), 0.0);
-    std::vector<const Run*> block;
-    std::vector<double> near;
-    const double within = cell_m_ * cell_m_;
+    Block inner, outer;
+    std::vector<double> distances, near;
+    const double within = cell_m_ * cell_m_, within2 = 4 * within;
     for (const Run& run : runs_) {
       const std::uint64_t c[3] = {shiftRight(run.key, bits_[1] + bits_[2]), shiftRight(run.key, bits_[2]) & lowBits(bits_[1]),
                                   run.key & lowBits(bits_[2])};
-      block.clear();
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const int d[3] = {dx, dy, dz};
-            std::uint64_t at[3];
-            bool inside = true;
-            for (int a = 0; a < 3; ++a) {
-              at[a] = c[a] + static_cast<std::uint64_t>(static_cast<std::int64_t>(d[a]));
-              inside = inside && !(d[a] < 0 && c[a] == 0) && at[a] <= span_[a];
-            }
-            if (!inside) continue;
-            if (const Run* other = find(pack(at[0], at[1], at[2]))) block.push_back(other);
-          }
-      std::size_t candidates = 0;
-      for (const Run* other : block) candidates += other->count;
-      if (near.size() < candidates) near.resize(candidates);
+      gather(c, 1, &inner);
+      bool outer_gathered = false;
+      // the k-th distance of the cell's previous query: its neighbours' is close to it
+      double guess = std::numeric_limits<double>::infinity();
       for (std::uint32_t j = run.begin; j < run.begin + run.count; ++j) {
-        const Eigen::Vector3d q = sorted_.col(static_cast<Eigen::Index>(j));
-        // every candidate is written, the count advances only for those within (no branch)
-        std::size_t kept = 0;
-        for (const Run* other : block)
-          for (std::uint32_t m = other->begin; m < other->begin + other->count; ++m) {
-            const double d = (sorted_.col(static_cast<Eigen::Index>(m)) - q).squaredNorm();
-            near[kept] = d;
-            kept += d <= within ? 1u : 0u;
-          }
+        const double qx = sorted_(0, j), qy = sorted_(1, j), qz = sorted_(2, j);
+        std::size_t kept = nearWithin(inner, qx, qy, qz, within, &distances, &near);
+        if (kept < k) {
+          if (!outer_gathered) gather(c, 2, &outer), outer_gathered = true;
+          kept = nearWithin(outer, qx, qy, qz, within2, &distances, &near);
+        }
         double sum = 0.0;
         if (kept >= k) {
-          std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k - 1),
-                           near.begin() + static_cast<std::ptrdiff_t>(kept));
-          for (std::size_t m = 0; m < k; ++m) sum += std::sqrt(near[m]);
+          sum = sumOfSmallest(near.data(), kept, k, guess, distances.data(), &guess);
         } else {
           sum = fallback(order_[j]);
         }
@@ -344,6 +334,101 @@ class GridKnn {
     std::uint64_t key;             // the cell, packed
     std::uint32_t begin, count;    // its points in cell order
   };
+  // the points of the cells around one cell, one array per coordinate
+  struct Block {
+    std::vector<double> x, y, z;
+  };
+
+  // the points of the (2 ring + 1)^3 cells around cell c into *out
+  void gather(const std::uint64_t c[3], int ring, Block* out) const {
+    out->x.clear(), out->y.clear(), out->z.clear();
+    for (int dx = -ring; dx <= ring; ++dx)
+      for (int dy = -ring; dy <= ring; ++dy)
+        for (int dz = -ring; dz <= ring; ++dz) {
+          const int d[3] = {dx, dy, dz};
+          std::uint64_t at[3];
+          bool inside = true;
+          for (int a = 0; a < 3; ++a) {
+            at[a] = c[a] + static_cast<std::uint64_t>(static_cast<std::int64_t>(d[a]));
+            inside = inside && !(d[a] < 0 && c[a] < static_cast<std::uint64_t>(-d[a])) && at[a] <= span_[a];
+          }
+          if (!inside) continue;
+          if (const Run* other = find(pack(at[0], at[1], at[2])))
+            for (std::uint32_t m = other->begin; m < other->begin + other->count; ++m) {
+              out->x.push_back(sorted_(0, m));
+              out->y.push_back(sorted_(1, m));
+              out->z.push_back(sorted_(2, m));
+            }
+        }
+  }
+
+  // The sum of the square roots of the k smallest of a[0, n) (k <= n), and the k-th smallest into
+  // *kth. The values are split at `guess` without branches (those at most it stay in a, the
+  // others go to scratch, which holds n), and only the side that holds the k-th is partially
+  // sorted: with a guess near the k-th, a few values instead of all n, whose comparisons in
+  // std::nth_element were the outlier removal's mispredicted branches.
+  // the m-th smallest of a[0, n) to a[m], the smaller before it (std::nth_element's contract);
+  // a few values are sorted by insertion instead, without nth_element's set-up
+  static void select(double* a, std::size_t n, std::size_t m) {
+    if (n > 12) {
+      std::nth_element(a, a + m, a + n);
+      return;
+    }
+    for (std::size_t i = 1; i < n; ++i) {
+      const double v = a[i];
+      std::size_t j = i;
+      for (; j > 0 && a[j - 1] > v; --j) a[j] = a[j - 1];
+      a[j] = v;
+    }
+  }
+
+  static double sumOfSmallest(double* a, std::size_t n, std::size_t k, double guess, double* scratch, double* kth) {
+    std::size_t low = 0, high = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = a[i];
+      const bool at_most = d <= guess;
+      a[low] = d;  // low <= i: a[i] was read
+      scratch[high] = d;
+      low += at_most ? 1u : 0u;
+      high += at_most ? 0u : 1u;
+    }
+    double sum = 0.0;
+    if (low >= k) {
+      select(a, low, k - 1);
+      for (std::size_t m = 0; m < k; ++m) sum += std::sqrt(a[m]);
+      *kth = a[k - 1];
+    } else {
+      const std::size_t rest = k - low;
+      select(scratch, high, rest - 1);
+      for (std::size_t m = 0; m < low; ++m) sum += std::sqrt(a[m]);
+      for (std::size_t m = 0; m < rest; ++m) sum += std::sqrt(scratch[m]);
+      *kth = scratch[rest - 1];
+    }
+    return sum;
+  }
+
+  // the squared distances from q to the block's points that are at most `limit`, into
+  // near[0, returned count): every distance is computed (a loop without branches), then
+  // compacted
+  static std::size_t nearWithin(const Block& b, double qx, double qy, double qz, double limit,
+                                std::vector<double>* distances, std::vector<double>* near) {
+    const std::size_t n = b.x.size();
+    if (distances->size() < n) distances->resize(n), near->resize(n);
+    double* d = distances->data();
+    const double *x = b.x.data(), *y = b.y.data(), *z = b.z.data();
+    for (std::size_t m = 0; m < n; ++m) {
+      const double ex = x[m] - qx, ey = y[m] - qy, ez = z[m] - qz;
+      d[m] = ex * ex + ey * ey + ez * ez;
+    }
+    double* out = near->data();
+    std::size_t kept = 0;
+    for (std::size_t m = 0; m < n; ++m) {
+      out[kept] = d[m];
+      kept += d[m] <= limit ? 1u : 0u;
+    }
+    return kept;
+  }
+
   static constexpr std::uint32_t kEmpty = 0xffffffffu;
 
   std::uint64_t pack(std::uint64_t x, std::uint64_t y, std::uint64_t z) const {

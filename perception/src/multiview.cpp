@@ -157,13 +157,19 @@ std::vector<ViewContext> contexts(const SceneDescription& scene, const std::vect
   return out;
 }
 
-std::size_t compactColumns(Eigen::Matrix3Xd* m, const std::vector<char>& keep) {
+// The kept columns of *m (and entries of *weights, when it has one per column), in order.
+std::size_t compactColumns(Eigen::Matrix3Xd* m, const std::vector<char>& keep, std::vector<float>* weights = nullptr) {
+  if (weights && weights->size() != static_cast<std::size_t>(m->cols())) weights = nullptr;
   Eigen::Index kept = 0;
   for (Eigen::Index c = 0; c < m->cols(); ++c) {
     if (!keep[static_cast<std::size_t>(c)]) continue;
-    if (kept != c) m->col(kept) = m->col(c);
+    if (kept != c) {
+      m->col(kept) = m->col(c);
+      if (weights) (*weights)[static_cast<std::size_t>(kept)] = (*weights)[static_cast<std::size_t>(c)];
+    }
     ++kept;
   }
+  if (weights) weights->resize(static_cast<std::size_t>(kept));
   const auto dropped = static_cast<std::size_t>(m->cols() - kept);
   if (dropped) m->conservativeResize(3, kept);
   return dropped;
@@ -229,6 +235,21 @@ MaskBounds maskBounds(const InstanceMask& m, std::uint32_t id) {
   return b;
 }
 
+// maskBounds from a maskRegions table of the mask (the same rectangle and count)
+MaskBounds boundsOf(const InstanceMask& m, std::uint32_t id, const std::vector<MaskRegion>* regions) {
+  if (!regions) return maskBounds(m, id);
+  MaskBounds b;
+  b.u0 = m.width;
+  b.v0 = m.height;
+  const auto it = std::lower_bound(regions->begin(), regions->end(), id,
+                                   [](const MaskRegion& r, std::uint32_t key) { return r.id < key; });
+  if (it == regions->end() || it->id != id || it->pixels == 0) return b;
+  b.u0 = it->u0, b.v0 = it->v0, b.u1 = it->u1, b.v1 = it->v1;
+  b.pixels = it->pixels;
+  b.touches_border = b.u0 == 0 || b.v0 == 0 || b.u1 == m.width - 1 || b.v1 == m.height - 1;
+  return b;
+}
+
 // Whether a pixel of another object lies within `radius` of the object's mask: it may hide part of
 // the object, so the mask's rectangle does not bound the object there.
 bool besideOtherObject(const InstanceMask& m, std::uint32_t id, const MaskBounds& b, int radius) {
@@ -242,6 +263,70 @@ bool besideOtherObject(const InstanceMask& m, std::uint32_t id, const MaskBounds
 }
 
 }  // namespace
+
+namespace {
+
+// maskRegions, and with `depth` the valid depths in [lo, hi] (floats) of each id
+std::vector<MaskRegion> scanMask(const InstanceMask& m, const float* depth, float lo, float hi) {
+  std::vector<MaskRegion> out;
+  const std::size_t w = static_cast<std::size_t>(std::max(0, m.width));
+  if (w == 0) return out;
+  MaskRegion* last = nullptr;
+  for (int v = 0; v < m.height; ++v) {
+    const std::size_t row_start = static_cast<std::size_t>(v) * w;
+    const std::uint32_t* row = m.ids.data() + row_start;
+    for (std::size_t u = 0; u < w;) {
+      const std::uint32_t id = row[u];
+      std::size_t end = u + 1;
+      while (end < w && row[end] == id) ++end;
+      if (id != 0) {
+        // ids come in runs along a row, so the table is searched only when the id changes
+        if (!last || last->id != id) {
+          auto it = std::lower_bound(out.begin(), out.end(), id, [](const MaskRegion& r, std::uint32_t key) { return r.id < key; });
+          if (it == out.end() || it->id != id) {
+            MaskRegion r;
+            r.id = id;
+            r.u0 = m.width;
+            r.v0 = m.height;
+            it = out.insert(it, r);
+          }
+          last = &*it;
+        }
+        last->u0 = std::min(last->u0, static_cast<int>(u));
+        last->u1 = std::max(last->u1, static_cast<int>(end) - 1);
+        last->v0 = std::min(last->v0, v);
+        last->v1 = v;
+        last->pixels += end - u;
+        if (depth) {
+          const float* z = depth + row_start;
+          std::size_t valid = 0;
+          for (std::size_t j = u; j < end; ++j) valid += (z[j] > 0) & (z[j] >= lo) & (z[j] <= hi);
+          last->valid_pixels += valid;
+        }
+      }
+      u = end;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<MaskRegion> maskRegions(const InstanceMask& m) { return scanMask(m, nullptr, 0, 0); }
+
+std::vector<MaskRegion> regionsWithDepths(const View& view, const PipelineOptions& options) {
+  // z >= depth_min_m holds for a float z exactly when z >= lo, the least float not below it (and
+  // z <= depth_max_m when z <= hi): float comparisons, which the compiler vectorises
+  float lo = static_cast<float>(options.depth_min_m), hi = static_cast<float>(options.depth_max_m);
+  if (static_cast<double>(lo) < options.depth_min_m) lo = std::nextafter(lo, std::numeric_limits<float>::infinity());
+  if (static_cast<double>(hi) > options.depth_max_m) hi = std::nextafter(hi, -std::numeric_limits<float>::infinity());
+  const bool sized = view.depth.depth_m.size() == view.mask.ids.size() && view.depth.width == view.mask.width;
+  if (!sized) {
+    std::vector<MaskRegion> out = scanMask(view.mask, nullptr, 0, 0);
+    return out;  // no depth to count (a view the pipeline refuses)
+  }
+  return scanMask(view.mask, view.depth.depth_m.data(), lo, hi);
+}
 
 namespace internal {
 
@@ -373,7 +458,7 @@ std::vector<ConsistencyRejections> enforceConsistency(const SceneDescription& sc
         any = true;
       }
     }
-    if (any) compactColumns(&points, keep);
+    if (any) compactColumns(&points, keep, tasks[t].slot < l.weights.size() ? &l.weights[tasks[t].slot] : nullptr);
   });
   std::map<std::tuple<std::uint32_t, std::size_t, std::size_t>, std::size_t> totals;
   for (std::size_t t = 0; t < tasks.size(); ++t) {
@@ -386,25 +471,22 @@ std::vector<ConsistencyRejections> enforceConsistency(const SceneDescription& sc
   return out;
 }
 
+std::vector<std::pair<std::uint32_t, DepthShares>> mergeDepthShares(const ViewRegions& regions) {
+  std::map<std::uint32_t, DepthShares> shares;
+  for (const auto& view : regions)
+    for (const MaskRegion& r : view) {
+      DepthShares& total = shares[r.id];
+      total.mask_pixels += r.pixels;
+      total.valid_pixels += r.valid_pixels;
+    }
+  return {shares.begin(), shares.end()};
+}
+
 std::vector<std::pair<std::uint32_t, DepthShares>> countMaskDepths(const std::vector<View>& views,
                                                                    const PipelineOptions& options) {
-  std::map<std::uint32_t, DepthShares> shares;
-  for (const auto& view : views) {
-    std::uint32_t last = 0;
-    DepthShares* s = nullptr;
-    for (std::size_t i = 0; i < view.mask.ids.size(); ++i) {
-      const std::uint32_t id = view.mask.ids[i];
-      if (id == 0) continue;
-      if (id != last || !s) {
-        s = &shares[id];
-        last = id;
-      }
-      ++s->mask_pixels;
-      const float z = view.depth.depth_m[i];
-      if (z > 0 && z >= options.depth_min_m && z <= options.depth_max_m) ++s->valid_pixels;
-    }
-  }
-  return {shares.begin(), shares.end()};
+  ViewRegions regions(views.size());
+  parallelFor(views.size(), options.threads, [&](std::size_t v) { regions[v] = regionsWithDepths(views[v], options); });
+  return mergeDepthShares(regions);
 }
 
 std::size_t keepNearestCluster(ObjectCloud* cloud, const calib::CameraModel& camera, const PipelineOptions& options) {
@@ -440,19 +522,20 @@ std::size_t keepNearestCluster(ObjectCloud* cloud, const calib::CameraModel& cam
   if (!std::isfinite(best_depth)) best = largest;
   std::vector<char> keep(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) keep[static_cast<std::size_t>(i)] = label[static_cast<std::size_t>(i)] == best;
-  return compactColumns(&pts, keep);
+  return compactColumns(&pts, keep, &cloud->weights);
 }
 
 Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<View>& views, std::uint32_t id,
                               const std::optional<constraints::Plane>& table,
-                              const std::optional<constraints::Workspace>& workspace, const PipelineOptions& options) {
+                              const std::optional<constraints::Workspace>& workspace, const PipelineOptions& options,
+                              const ViewRegions* regions) {
   std::vector<ViewContext> ctx = contexts(scene, views);
   const PipelineOptions& o = options;
   // which views hold the object, how much of it, and whether its mask reaches the image border
   std::size_t primary = views.size(), primary_pixels = 0;
   std::vector<std::size_t> cameras;
   for (std::size_t j = 0; j < views.size(); ++j) {
-    const MaskBounds bounds = maskBounds(views[j].mask, id);
+    const MaskBounds bounds = boundsOf(views[j].mask, id, regions && j < regions->size() ? &(*regions)[j] : nullptr);
     const std::size_t count = bounds.pixels;
     const bool border = bounds.touches_border;
     ctx[j].holds_object = count > 0;
@@ -694,14 +777,15 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
 }
 
 double coverSilhouettes(OrientedBox* box, const SceneDescription& scene, const std::vector<View>& views,
-                        std::uint32_t id, const PipelineOptions& options) {
+                        std::uint32_t id, const PipelineOptions& options, const ViewRegions* regions) {
   const Eigen::Vector3d size0 = box->size_m, center0 = box->center_base;
   Eigen::Vector3d lo = -box->size_m / 2, hi = box->size_m / 2;  // box frame, about center0
   const Eigen::Matrix3d R = box->R_base_box;
-  for (const auto& view : views) {
+  for (std::size_t j = 0; j < views.size(); ++j) {
+    const View& view = views[j];
     const InstanceMask& m = view.mask;
     // the object's pixels in their bounding rectangle
-    const MaskBounds bounds = maskBounds(m, id);
+    const MaskBounds bounds = boundsOf(m, id, regions && j < regions->size() ? &(*regions)[j] : nullptr);
     if (bounds.pixels == 0) continue;
     const int u0 = bounds.u0, v0 = bounds.v0, u1 = bounds.u1, v1 = bounds.v1;
     cv::Mat in(v1 - v0 + 1, u1 - u0 + 1, CV_8U, cv::Scalar(0));

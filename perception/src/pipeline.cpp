@@ -154,12 +154,22 @@ class WindowMedian {
         out[k] = valid ? z : std::numeric_limits<float>::infinity();
         count += valid ? 1u : 0u;
       }
-      for (std::size_t pass = 0; pass < side_; ++pass)
-        for (std::size_t j = pass & 1; j + 1 < side_; j += 2) {
-          const float a = out[j], b = out[j + 1];
-          out[j] = std::min(a, b);
-          out[j + 1] = std::max(a, b);
-        }
+      const auto exchange = [out](std::size_t i, std::size_t j) {
+        const float a = out[i], b = out[j];
+        out[i] = std::min(a, b);
+        out[j] = std::max(a, b);
+      };
+      if (side_ == 7) {
+        // the default window (depth_median_px 3): a 16-comparator network (Knuth, TAOCP 5.3.4)
+        // instead of the transposition sort's 21 (Pipeline.InMaskMedianMatchesABruteForceMedian)
+        static constexpr std::uint8_t kNetwork[16][2] = {{0, 6}, {2, 3}, {4, 5}, {0, 2}, {1, 4}, {3, 6},
+                                                         {0, 1}, {2, 5}, {3, 4}, {1, 2}, {4, 6}, {2, 3},
+                                                         {4, 5}, {1, 2}, {3, 4}, {5, 6}};
+        for (const auto& pair : kNetwork) exchange(pair[0], pair[1]);
+      } else {
+        for (std::size_t pass = 0; pass < side_; ++pass)
+          for (std::size_t j = pass & 1; j + 1 < side_; j += 2) exchange(j, j + 1);
+      }
     }
     out[-1] = -std::numeric_limits<float>::infinity();
     out[count] = std::numeric_limits<float>::infinity();
@@ -255,38 +265,54 @@ std::string objectName(const SceneDescription& scene, std::uint32_t id) {
 
 namespace {
 
+
+// The mask pixels the cloud's points stand for (ObjectCloud::weights; without, one each).
+double pixelsOf(const ObjectCloud& cloud) {
+  if (cloud.weights.size() != static_cast<std::size_t>(cloud.points_base.cols())) return static_cast<double>(cloud.points_base.cols());
+  double sum = 0;
+  for (const float w : cloud.weights) sum += w;
+  return sum;
+}
+
 // A pixel that survives the rejection tests, with its (median-filtered) depth.
 struct Accepted {
   int u, v;
   float z;
+  bool ring = false;  // in the ring at the mask's edge (lifted whatever the stride)
 };
 
 // What every band of a view needs: its edge band, and the ids of its mask (sorted, without 0)
 // with their pixel counts.
 struct ViewMasks {
+  std::vector<MaskRegion> regions;  // regionsWithDepths
   cv::Mat band;
+  cv::Mat border;  // object_stride_px > 1: pixels lifted whatever their column and row
   std::vector<std::uint32_t> ids;
   std::vector<std::size_t> pixels;
 };
 
+
 ViewMasks prepareView(const View& view, const PipelineOptions& options) {
   ViewMasks out;
   if (options.erode_px > 0) out.band = edgeBand(view.mask, options.erode_px);
-  // ids come in runs along a row, so the list is searched only when the id changes
-  std::uint32_t last_id = 0;
-  std::size_t last_slot = 0;
-  for (const std::uint32_t id : view.mask.ids) {
-    if (id == 0) continue;
-    if (id != last_id) {
-      auto it = std::lower_bound(out.ids.begin(), out.ids.end(), id);
-      if (it == out.ids.end() || *it != id) {
-        out.pixels.insert(out.pixels.begin() + (it - out.ids.begin()), 0);
-        it = out.ids.insert(it, id);
-      }
-      last_id = id;
-      last_slot = static_cast<std::size_t>(it - out.ids.begin());
-    }
-    ++out.pixels[last_slot];
+  if (options.object_stride_px > 1) {
+    // the erosion band grown by object_border_px (rectangles dilate additively: the same as
+    // edgeBand with the larger radius, without its comparisons again)
+    const int grow = options.object_border_px, k = 2 * grow + 1;
+    if (!out.band.empty() && grow > 0)
+      cv::dilate(out.band, out.border, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+    else if (!out.band.empty())
+      out.border = out.band;
+    else
+      out.border = edgeBand(view.mask, 1 + grow);
+  }
+  // one pass over the mask for its ids, their rectangles and their valid depths
+  out.regions = regionsWithDepths(view, options);
+  out.ids.reserve(out.regions.size());
+  out.pixels.reserve(out.regions.size());
+  for (const MaskRegion& r : out.regions) {
+    out.ids.push_back(r.id);
+    out.pixels.push_back(r.pixels);
   }
   return out;
 }
@@ -294,6 +320,9 @@ ViewMasks prepareView(const View& view, const PipelineOptions& options) {
 // The surviving pixels of rows [v0, v1) of a view, by slot of ViewMasks::ids, in raster order.
 struct Rows {
   std::vector<std::vector<Accepted>> accepted;
+  // per slot, the mask pixels looked at and those lifted: in the ring at the edge (all of them),
+  // and outside it on the sampled columns and rows (all pixels without a stride)
+  std::vector<std::size_t> lattice_looked, lattice_lifted, ring_looked, ring_lifted;
   std::vector<Accepted> background;
   std::size_t rejected_range = 0, rejected_edge = 0, rejected_flying = 0;
 };
@@ -304,13 +333,16 @@ Rows selectRows(const View& view, const ViewMasks& masks, const PipelineOptions&
   const std::size_t width = static_cast<std::size_t>(std::max(0, depth.width));
   Rows out;
   out.accepted.resize(masks.ids.size());
+  for (auto* c : {&out.lattice_looked, &out.lattice_lifted, &out.ring_looked, &out.ring_lifted}) c->assign(masks.ids.size(), 0);
   // room for the band's share of each id's pixels (a guess: ids are not spread evenly over rows)
   const int height = std::max(1, depth.height);
   for (std::size_t k = 0; k < masks.ids.size(); ++k)
     out.accepted[k].reserve(masks.pixels[k] * static_cast<std::size_t>(v1 - v0) / static_cast<std::size_t>(height));
   const int stride = std::max(1, options.background_stride_px);
+  const int object_stride = std::max(1, options.object_stride_px);
+  const bool want_background = options.detect_plane && !options.table;
   WindowMedian median(depth, mask, std::max(0, options.depth_median_px));
-  const auto consider = [&](int u, int v, std::int32_t slot) {
+  const auto consider = [&](int u, int v, std::int32_t slot, bool ring = false) {
     const std::size_t i = static_cast<std::size_t>(v) * width + static_cast<std::size_t>(u);
     float z = depth.depth_m[i];
     if (!(z > 0)) return;
@@ -331,12 +363,16 @@ Rows selectRows(const View& view, const ViewMasks& masks, const PipelineOptions&
       return;
     }
     if (options.depth_median_px > 0) z = median(u, v);
-    out.accepted[static_cast<std::size_t>(slot)].push_back({u, v, z});
+    out.accepted[static_cast<std::size_t>(slot)].push_back({u, v, z, ring});
   };
   // along each row, runs of one id: a background run is visited only at the sampled columns of
   // the sampled rows (the plane needs background sparsely), an object run at every pixel
   for (int v = v0; v < v1; ++v) {
-    const bool background_row = v % stride == 0;
+    // only the plane search uses the background (live mode knows the table after its first set)
+    const bool background_row = want_background && v % stride == 0;
+    const bool object_row = v % object_stride == 0;
+    const std::uint8_t* border = masks.border.empty() ? nullptr : masks.border.ptr<std::uint8_t>(v);
+    if (!background_row && !object_row && !border) continue;
     const std::uint32_t* row_ids = mask.ids.data() + static_cast<std::size_t>(v) * width;
     for (int u = 0; u < depth.width;) {
       const std::uint32_t id = row_ids[u];
@@ -345,7 +381,24 @@ Rows selectRows(const View& view, const ViewMasks& masks, const PipelineOptions&
       if (id != 0) {
         const auto slot = static_cast<std::int32_t>(std::lower_bound(masks.ids.begin(), masks.ids.end(), id) -
                                                     masks.ids.begin());
-        for (int x = u; x < end; ++x) consider(x, v, slot);
+        const auto k = static_cast<std::size_t>(slot);
+        std::vector<Accepted>& lifted = out.accepted[k];
+        if (border) {
+          for (int x = u; x < end; ++x) {
+            // every ring pixel is looked at and stands for itself, on the stride or not
+            const bool ring = border[x] != 0;
+            if (!ring && !(object_row && x % object_stride == 0)) continue;
+            const std::size_t before = lifted.size();
+            consider(x, v, slot, ring);
+            (ring ? out.ring_looked : out.lattice_looked)[k] += 1;
+            (ring ? out.ring_lifted : out.lattice_lifted)[k] += lifted.size() - before;
+          }
+        } else if (object_row) {
+          const std::size_t before = lifted.size();
+          for (int x = (u + object_stride - 1) / object_stride * object_stride; x < end; x += object_stride)
+            consider(x, v, slot), ++out.lattice_looked[k];
+          out.lattice_lifted[k] += lifted.size() - before;
+        }
       } else if (background_row) {
         for (int x = (u + stride - 1) / stride * stride; x < end; x += stride) consider(x, v, -1);
       }
@@ -355,40 +408,74 @@ Rows selectRows(const View& view, const ViewMasks& masks, const PipelineOptions&
   return out;
 }
 
-// Lift pixels into columns first.. of *to: pinhole (with skew) in closed form, through the
-// camera model when it is distorted.
-void liftInto(const SceneCamera& camera, const std::vector<Accepted>& from, Eigen::Matrix3Xd* to, Eigen::Index first) {
+// Lift pixels into columns first.. of *to: through the camera's ray table when it has one, else
+// pinhole (with skew) in closed form, or through the camera model when it is distorted.
+void liftInto(const SceneCamera& camera, const RayTable* rays, const std::vector<Accepted>& from, Eigen::Matrix3Xd* to,
+              Eigen::Index first, std::vector<float>* weights = nullptr, float lattice_weight = 1.0f) {
   const Eigen::Isometry3d& T_base_camera = camera.model.T_base_camera;
   const bool distorted = camera.model.hasDistortion();
   const double fx = camera.model.fx(), fy = camera.model.fy();
   const double cx = camera.model.cx(), cy = camera.model.cy();
   const double skew = camera.model.K(0, 1);
+  const std::size_t width = static_cast<std::size_t>(camera.model.width);
   for (std::size_t k = 0; k < from.size(); ++k) {
     const int u = from[k].u, v = from[k].v;
     const double z = from[k].z;
     Eigen::Vector3d p_camera;
-    if (distorted) {
+    if (rays) {
+      // CameraModel::unproject's arithmetic: the same bits
+      const Eigen::Vector2d& xy = rays->xy[static_cast<std::size_t>(v) * width + static_cast<std::size_t>(u)];
+      p_camera = Eigen::Vector3d(xy.x() * z, xy.y() * z, z);
+    } else if (distorted) {
       p_camera = camera.model.unproject(Eigen::Vector2d(u, v), z);
     } else {
       const double y = (v - cy) / fy;
       p_camera = Eigen::Vector3d(((u - cx) - skew * y) / fx * z, y * z, z);
     }
     to->col(first + static_cast<Eigen::Index>(k)) = T_base_camera * p_camera;
+    if (weights) (*weights)[static_cast<std::size_t>(first) + k] = from[k].ring ? 1.0f : lattice_weight;
   }
 }
 
 // Removes the columns with a non-finite entry, keeping the order; returns how many went.
-std::size_t dropNonFiniteColumns(Eigen::Matrix3Xd* m) {
+std::size_t dropNonFiniteColumns(Eigen::Matrix3Xd* m, std::vector<float>* weights = nullptr) {
   Eigen::Index kept = 0;
   for (Eigen::Index c = 0; c < m->cols(); ++c) {
     if (!m->col(c).allFinite()) continue;
-    if (kept != c) m->col(kept) = m->col(c);
+    if (kept != c) {
+      m->col(kept) = m->col(c);
+      if (weights) (*weights)[static_cast<std::size_t>(kept)] = (*weights)[static_cast<std::size_t>(c)];
+    }
     ++kept;
   }
+  if (weights) weights->resize(static_cast<std::size_t>(kept));
   const auto dropped = static_cast<std::size_t>(m->cols() - kept);
   if (dropped) m->conservativeResize(3, kept);
   return dropped;
 }
+
+// One view's counts of Rows, summed over its bands, and what a lifted point stands for.
+struct Sampling {
+  std::vector<std::size_t> lattice_looked, lattice_lifted, ring_looked, ring_lifted;
+  void add(const Rows& r) {
+    const auto sum = [](std::vector<std::size_t>* to, const std::vector<std::size_t>& from) {
+      to->resize(from.size(), 0);
+      for (std::size_t k = 0; k < from.size(); ++k) (*to)[k] += from[k];
+    };
+    sum(&lattice_looked, r.lattice_looked);
+    sum(&lattice_lifted, r.lattice_lifted);
+    sum(&ring_looked, r.ring_looked);
+    sum(&ring_lifted, r.ring_lifted);
+  }
+  // The mask pixels a point of slot k outside the ring stands for: the ring and the rest are two
+  // strata, every ring pixel looked at (standing for itself), the sampled ones sharing the mask
+  // pixels outside the ring. 1 without a stride.
+  double latticeWeight(std::size_t k, std::size_t mask_pixels) const {
+    if (k >= lattice_looked.size() || lattice_looked[k] == 0) return 1.0;
+    const double outside_ring = static_cast<double>(mask_pixels) - static_cast<double>(ring_looked[k]);
+    return std::max(1.0, outside_ring / static_cast<double>(lattice_looked[k]));
+  }
+};
 
 // Rows per task: views come in bands so that two or more threads share out three views evenly
 // (a whole view per thread left one thread with two); bands see the whole view, and the median
@@ -398,9 +485,14 @@ constexpr int kBandRows = 48;
 // liftView for several views at once, their bands shared out over options.threads: select per
 // band, then allocate every matrix at its final size, then lift each band into its columns.
 std::vector<LiftedView> liftViews(const std::vector<const SceneCamera*>& cameras, const std::vector<const View*>& views,
-                                  const PipelineOptions& options) {
+                                  const PipelineOptions& options, const std::vector<const RayTable*>& rays = {},
+                                  ViewRegions* regions = nullptr) {
   std::vector<ViewMasks> masks(views.size());
   parallelFor(views.size(), options.threads, [&](std::size_t i) { masks[i] = prepareView(*views[i], options); });
+  if (regions) {
+    regions->resize(views.size());
+    for (std::size_t i = 0; i < views.size(); ++i) (*regions)[i] = masks[i].regions;
+  }
   struct Band {
     std::size_t view;
     int v0, v1;
@@ -416,6 +508,7 @@ std::vector<LiftedView> liftViews(const std::vector<const SceneCamera*>& cameras
 
   // where each band's points go: bands in row order, so each id's points stay in raster order
   std::vector<LiftedView> out(views.size());
+  std::vector<Sampling> samplings(views.size());
   std::vector<std::vector<Eigen::Index>> first(bands.size());  // per band: per slot, then background
   std::vector<std::vector<Eigen::Index>> count(views.size());
   for (std::size_t i = 0; i < views.size(); ++i) count[i].assign(masks[i].ids.size() + 1, 0);
@@ -425,6 +518,8 @@ std::vector<LiftedView> liftViews(const std::vector<const SceneCamera*>& cameras
     first[b] = c;
     for (std::size_t k = 0; k < rows[b].accepted.size(); ++k) c[k] += static_cast<Eigen::Index>(rows[b].accepted[k].size());
     c.back() += static_cast<Eigen::Index>(rows[b].background.size());
+    Sampling& sampling = samplings[bands[b].view];
+    sampling.add(rows[b]);
     l.rejected_range += rows[b].rejected_range;
     l.rejected_edge += rows[b].rejected_edge;
     l.rejected_flying += rows[b].rejected_flying;
@@ -434,22 +529,27 @@ std::vector<LiftedView> liftViews(const std::vector<const SceneCamera*>& cameras
     l.camera_index = views[i]->camera_index;
     l.ids = std::move(masks[i].ids);
     l.mask_pixels = std::move(masks[i].pixels);
+    l.weights.resize(l.ids.size());
+    for (std::size_t k = 0; k < l.ids.size(); ++k) l.weights[k].resize(static_cast<std::size_t>(count[i][k]));
     l.points.resize(l.ids.size());  // every id of the mask, even with no valid depth
     for (std::size_t k = 0; k < l.ids.size(); ++k) l.points[k].resize(3, count[i][k]);
     l.background.resize(3, count[i].back());
   }
   parallelFor(bands.size(), options.threads, [&](std::size_t b) {
     const SceneCamera& camera = *cameras[bands[b].view];
+    const RayTable* table = bands[b].view < rays.size() ? rays[bands[b].view] : nullptr;
     LiftedView& l = out[bands[b].view];
-    for (std::size_t k = 0; k < rows[b].accepted.size(); ++k) liftInto(camera, rows[b].accepted[k], &l.points[k], first[b][k]);
-    liftInto(camera, rows[b].background, &l.background, first[b].back());
+    for (std::size_t k = 0; k < rows[b].accepted.size(); ++k)
+      liftInto(camera, table, rows[b].accepted[k], &l.points[k], first[b][k], &l.weights[k],
+               static_cast<float>(samplings[bands[b].view].latticeWeight(k, l.mask_pixels[k])));
+    liftInto(camera, table, rows[b].background, &l.background, first[b].back());
   });
   // a distorted camera's model has no ray for some pixels (a fisheye beyond 90 degrees, a
   // plumb-bob polynomial past its fold): such a depth is outside what the model can place
   for (std::size_t i = 0; i < views.size(); ++i) {
     if (!cameras[i]->model.hasDistortion()) continue;
     LiftedView& l = out[i];
-    for (auto& m : l.points) l.rejected_range += dropNonFiniteColumns(&m);
+    for (std::size_t k = 0; k < l.points.size(); ++k) l.rejected_range += dropNonFiniteColumns(&l.points[k], &l.weights[k]);
     l.rejected_range += dropNonFiniteColumns(&l.background);
   }
   return out;
@@ -457,8 +557,12 @@ std::vector<LiftedView> liftViews(const std::vector<const SceneCamera*>& cameras
 
 }  // namespace
 
-LiftedView liftView(const SceneCamera& camera, const View& view, const PipelineOptions& options) {
-  return std::move(liftViews({&camera}, {&view}, options).front());
+LiftedView liftView(const SceneCamera& camera, const View& view, const PipelineOptions& options, const RayTable* rays) {
+  const RayTable* table = rays && rays->matches(camera.model) && view.depth.width == camera.model.width &&
+                                  view.depth.height == camera.model.height
+                              ? rays
+                              : nullptr;
+  return std::move(liftViews({&camera}, {&view}, options, {table}).front());
 }
 
 std::vector<ObjectCloud> fuseObjects(const SceneDescription& scene, const std::vector<LiftedView>& views) {
@@ -481,6 +585,10 @@ std::vector<ObjectCloud> fuseObjects(const SceneDescription& scene, const std::v
       if (i < view.mask_pixels.size()) c.mask_pixels += view.mask_pixels[i];
       const Eigen::Index n = view.points[i].cols();
       if (n == 0) continue;
+      if (i < view.weights.size() && view.weights[i].size() == static_cast<std::size_t>(n))
+        c.weights.insert(c.weights.end(), view.weights[i].begin(), view.weights[i].end());
+      else
+        c.weights.insert(c.weights.end(), static_cast<std::size_t>(n), 1.0f);
       c.points_base.middleCols(static_cast<Eigen::Index>(c.raw_points), n) = view.points[i];
       c.raw_points += static_cast<std::size_t>(n);
       if (std::find(c.views.begin(), c.views.end(), view.camera_index) == c.views.end())
@@ -659,6 +767,8 @@ Diagnostics checkPipelineOptions(const PipelineOptions& o) {
   atLeast("outlier_stddev", o.outlier_stddev, 0, true);
   atLeast("plane_threshold_m", o.plane_threshold_m, 0, true);
   count("background_stride_px", o.background_stride_px, 1);
+  count("object_stride_px", o.object_stride_px, 1);
+  count("object_border_px", o.object_border_px, 0);
   atLeast("min_thickness_m", o.min_thickness_m, 0, false);
   atLeast("support_gap_m", o.support_gap_m, 0, false);
   share("free_space_fraction", o.free_space_fraction);
@@ -679,8 +789,36 @@ Diagnostics checkPipelineOptions(const PipelineOptions& o) {
   return out;
 }
 
+bool RayTable::matches(const calib::CameraModel& model) const {
+  return intrinsics.width == model.width && intrinsics.height == model.height && intrinsics.K == model.K &&
+         intrinsics.distortion_model == model.distortion_model && intrinsics.distortion == model.distortion &&
+         xy.size() == static_cast<std::size_t>(std::max(0, model.width)) * static_cast<std::size_t>(std::max(0, model.height));
+}
+
+std::shared_ptr<const RayTable> makeRayTable(const calib::CameraModel& model) {
+  auto table = std::make_shared<RayTable>();
+  table->intrinsics = model;
+  table->intrinsics.T_base_camera = Eigen::Isometry3d::Identity();
+  const int width = std::max(0, model.width), height = std::max(0, model.height);
+  table->xy.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u)
+      table->xy[static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u)] =
+          model.undistortNormalized(Eigen::Vector2d(u, v));
+  return table;
+}
+
+PipelineCache makePipelineCache(const SceneDescription& scene) {
+  PipelineCache cache;
+  cache.rays.resize(scene.cameras.size());
+  for (std::size_t i = 0; i < scene.cameras.size(); ++i)
+    if (scene.cameras[i].model.hasDistortion() && scene.cameras[i].model.check().empty())
+      cache.rays[i] = makeRayTable(scene.cameras[i].model);
+  return cache;
+}
+
 Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::vector<View>& views,
-                                     const PipelineOptions& options) {
+                                     const PipelineOptions& options, const PipelineCache* cache) {
   if (Diagnostics problems = checkPipelineOptions(options); !problems.empty()) {
     for (auto& d : problems) d.key = "options." + d.key;
     return problems;
@@ -698,11 +836,20 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
                                                              std::to_string(scene.cameras.size())}};
   std::vector<const SceneCamera*> cameras;
   std::vector<const View*> view_pointers;
+  std::vector<const RayTable*> rays;
   for (const auto& view : views) {
-    cameras.push_back(&scene.cameras[view.camera_index]);
+    const SceneCamera& camera = scene.cameras[view.camera_index];
+    cameras.push_back(&camera);
     view_pointers.push_back(&view);
+    const RayTable* table = nullptr;
+    if (cache && view.camera_index < cache->rays.size() && cache->rays[view.camera_index] &&
+        cache->rays[view.camera_index]->matches(camera.model) && view.depth.width == camera.model.width &&
+        view.depth.height == camera.model.height)
+      table = cache->rays[view.camera_index].get();
+    rays.push_back(table);
   }
-  std::vector<LiftedView> lifted = liftViews(cameras, view_pointers, options);
+  ViewRegions regions;  // each view's ids, their rectangles and valid depths, from the lifting's scan
+  std::vector<LiftedView> lifted = liftViews(cameras, view_pointers, options, rays, &regions);
   result.times.lift_ms = msSince(t0);
 
   // views must agree: points another camera contradicts go (perception/README.md#views-must-agree)
@@ -713,7 +860,7 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
       camera_list.push_back(view.camera_index);
   if (options.multiview_consistency && camera_list.size() > 1)
     result.rejections = enforceConsistency(scene, views, &lifted, options);
-  const auto depth_counts = countMaskDepths(views, options);
+  const auto depth_counts = mergeDepthShares(regions);
   result.times.consistency_ms = msSince(t0);
 
   // table plane, from the points outside every mask
@@ -766,14 +913,20 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
       Eigen::Index kept = 0;
       for (Eigen::Index c = 0; c < cloud.points_base.cols(); ++c) {
         if (h[c] - result.table->offset_m < options.table_band_m) continue;
-        if (kept != c) cloud.points_base.col(kept) = cloud.points_base.col(c);
+        if (kept != c) {
+          cloud.points_base.col(kept) = cloud.points_base.col(c);
+          if (!cloud.weights.empty()) cloud.weights[static_cast<std::size_t>(kept)] = cloud.weights[static_cast<std::size_t>(c)];
+        }
         ++kept;
       }
       cloud.points_base.conservativeResize(3, kept);
+      if (!cloud.weights.empty()) cloud.weights.resize(static_cast<std::size_t>(kept));
     }
     if (cloud.views.size() == 1 && cloud.cameras_seeing == 1)
       keepNearestCluster(&cloud, scene.cameras[cloud.views.front()].model, options);
-    cloud.shares.consistent_points = static_cast<std::size_t>(cloud.points_base.cols());
+    // with a stride, a point stands for several mask pixels
+    cloud.shares.consistent_points = static_cast<std::size_t>(std::llround(pixelsOf(cloud)));
+    cloud.weights.clear();  // cleaning reorders the points
   });
   result.times.fuse_ms = msSince(t0);
 
@@ -792,7 +945,7 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
   // grown to cover the silhouettes, and the margin added
   t0 = Clock::now();
   const auto enough = [&](const ObjectCloud& cloud) {
-    return static_cast<std::size_t>(cloud.points_base.cols()) >= options.min_points;
+    return static_cast<double>(cloud.shares.consistent_points) >= static_cast<double>(options.min_points);
   };
   const auto wantsHull = [&](const ObjectCloud& cloud) {
     return !enough(cloud) || cloud.shares.consistent() < options.min_depth_share;
@@ -811,7 +964,7 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
       const auto th = Clock::now();
       PipelineOptions serial = options;
       serial.threads = 1;  // already one object per thread
-      auto hull = visualHull(scene, views, cloud.id, result.table, options.workspace, serial);
+      auto hull = visualHull(scene, views, cloud.id, result.table, options.workspace, serial, &regions);
       if (!hull) {
         fits[i] = Result<BoxFit>(Diagnostic{scene.root_dir, 0, 0, "objects",
                                             "object " + cloud.name + ": " + hull.errors().front().message});
@@ -854,7 +1007,7 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
     }
     if (options.silhouette_cover) {
       const auto tc = Clock::now();
-      fit.silhouette_growth_m = coverSilhouettes(&fit.box, scene, views, cloud.id, options);
+      fit.silhouette_growth_m = coverSilhouettes(&fit.box, scene, views, cloud.id, options, &regions);
       // a side that moved by more than half a millimetre: the masks shaped the box
       if (source.method == constraints::BoxSourceMethod::kPoints && fit.silhouette_growth_m > 5e-4)
         source.method = constraints::BoxSourceMethod::kPointsAndSilhouette;

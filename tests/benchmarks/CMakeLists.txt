@@ -54,3 +54,10 @@ else()
   message(STATUS "slow_input_benchmark: PCL not found (apt-get install libpcl-dev), "
                  "building it without the PCL comparison")
 endif()
+
+# live mode: frame set -> snapshot (stages) beside the offline pipeline, filter steps with
+# snapshot swaps, snapshot -> visible in the filter, and the robot link's round trip
+add_executable(live_benchmark live_benchmark.cpp)
+target_link_libraries(live_benchmark PRIVATE tangent::live benchmark::benchmark tangent_warnings)
+target_compile_definitions(live_benchmark PRIVATE TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(live_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)

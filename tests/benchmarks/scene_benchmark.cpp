@@ -18,6 +18,8 @@
 #include "tangent/perception/pipeline.hpp"
 #include "tangent/perception/scene_description.hpp"
 
+#include "bundled_scene.hpp"
+
 #ifdef TANGENT_BENCH_OPEN3D
 #include "open3d_pipeline.hpp"
 #endif
@@ -26,21 +28,8 @@ namespace {
 
 using namespace tangent;
 
-struct Scene {
-  perception::SceneDescription description;
-  std::vector<perception::View> views;
-};
-
-// loaded and decoded once, outside every timed region
-const Scene& scene() {
-  static const Scene s = [] {
-    const std::string dir = std::string(TANGENT_SOURCE_DIR) + "/data/scenes/tabletop_3cam";
-    Scene loaded{perception::readSceneDescription(dir).value(), {}};
-    loaded.views = perception::loadViews(loaded.description).value();
-    return loaded;
-  }();
-  return s;
-}
+using bench::Scene;
+const Scene& scene() { return bench::tabletop3cam(); }
 
 std::string objectName(std::uint32_t id) {
   const perception::SceneObject* o = scene().description.findObject(id);

@@ -523,6 +523,29 @@ TEST(LiveFilter, TrustedThenInflatedThenStaleAsTheSnapshotAges) {
   EXPECT_NE(s.filter.step(kHome, dq, at(200.01), out).status, FilterStatus::kStale);
 }
 
+// Perception saw more obstacles than the filter has slots: the ones without a slot are in no
+// row, so a fresh snapshot that says so brakes, and the next complete one does not.
+TEST(LiveFilter, ASnapshotMissingObstaclesBrakes) {
+  Live s;
+  ConstraintSnapshot snap(2);
+  snap.capture_time_s = 5.0;
+  snap.boxes[0] = cube(Eigen::Vector3d(0.6, 0.3, 0.05));
+  snap.untracked = 3;
+  ASSERT_EQ(s.filter.setSnapshot(snap), SnapshotProblem::kOk);
+  Eigen::VectorXd dq = Eigen::VectorXd::Constant(7, 0.1), out(7);
+  auto r = s.filter.step(kHome, dq, at(5.01), out);
+  EXPECT_EQ(r.status, FilterStatus::kStale);
+  EXPECT_EQ(r.stale_inputs, kPerceptionIncomplete);
+  EXPECT_LT(out.norm(), 1e-12) << "from rest, the brake ramp stays at rest";
+  snap.capture_time_s = 5.02;
+  snap.untracked = 0;
+  ASSERT_EQ(s.filter.setSnapshot(snap), SnapshotProblem::kOk);
+  r = s.filter.step(kHome, dq, at(5.03), out);
+  EXPECT_NE(r.status, FilterStatus::kStale);
+  EXPECT_EQ(r.stale_inputs, 0);
+  EXPECT_GT(out.norm(), 0.0);
+}
+
 TEST(LiveFilter, ARefusedSnapshotLeavesThePreviousOneAgeing) {
   Live s;
   ConstraintSnapshot snap(2);

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <tuple>
 
 #include "tangent/constraints/constraint_set.hpp"
 #include "tangent/perception/pipeline.hpp"
@@ -157,11 +158,12 @@ TEST(SceneAccuracy, Tabletop3camBoxesMatchTheGroundTruth) {
 // renders, an obstacle that two or more cameras see is contained whole: at least 99.5% of its true
 // surface inside the box (its margin removed) and no surface point more than 1 mm outside it; and
 // the boxes together grow by at most 10% over the pipeline without the multi-view stages
-// (consistency and silhouette cover off: the boxes of points alone).
-class SceneCover : public ::testing::TestWithParam<std::string> {};
+// (consistency and silhouette cover off: the boxes of points alone). With every object pixel
+// (tangent scene) and with every other one in u and v (object_stride_px 2, tangent live's default).
+class SceneCover : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
 
 TEST_P(SceneCover, EveryBoxHoldsItsWholeObject) {
-  const std::string name = GetParam();
+  const std::string name = std::get<0>(GetParam());
   auto scene = perception::readSceneDescription(kScenes + name);
   ASSERT_TRUE(scene) << scene.message();
   auto views = perception::loadViews(*scene);
@@ -169,6 +171,7 @@ TEST_P(SceneCover, EveryBoxHoldsItsWholeObject) {
   auto truth = render::readGroundTruth(kScenes + name + "/ground_truth.yaml");
   ASSERT_TRUE(truth) << truth.message();
   perception::PipelineOptions options;
+  options.object_stride_px = std::get<1>(GetParam());
   auto result = perception::runScenePipeline(*scene, *views, options);
   ASSERT_TRUE(result) << result.message();
   perception::PipelineOptions points_only = options;
@@ -232,7 +235,12 @@ TEST_P(SceneCover, EveryBoxHoldsItsWholeObject) {
   EXPECT_EQ(static_cast<std::size_t>(hulls), expected_hulls);
 }
 
-INSTANTIATE_TEST_SUITE_P(Bundled, SceneCover, ::testing::Values("tabletop_3cam", "tabletop_small", "tabletop_glass_4cam"));
+INSTANTIATE_TEST_SUITE_P(Bundled, SceneCover,
+                         ::testing::Combine(::testing::Values("tabletop_3cam", "tabletop_small", "tabletop_glass_4cam"),
+                                            ::testing::Values(1, 2)),
+                         [](const ::testing::TestParamInfo<SceneCover::ParamType>& param_info) {
+                           return std::get<0>(param_info.param) + "_stride" + std::to_string(std::get<1>(param_info.param));
+                         });
 
 }  // namespace
 }  // namespace tangent

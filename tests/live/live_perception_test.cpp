@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <cstdlib>
+
 #include "tangent/perception/images.hpp"
 
 namespace tangent::live {
@@ -30,6 +34,55 @@ struct Fixture {
     return f;
   }
 };
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+long minorFaults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt;
+}
+
+// After retainFreedMemory, a large block freed and allocated again comes back with its pages: no
+// page faults (glibc's defaults hand it back to the kernel at free(), and touching the next one
+// faults each of its 16384 pages in again).
+TEST(RetainFreedMemory, ALargeBlockComesBackWithoutPageFaults) {
+  if (!retainFreedMemory()) {
+    EXPECT_TRUE(kSanitized) << "glibc's mallopt refused";
+    return;
+  }
+  constexpr std::size_t kBytes = 64u << 20;
+  // a write to every page, through volatile: stores to a block that is freed next are dead, and
+  // the compiler may drop a memset
+  const auto touch = [](char* block) {
+    for (std::size_t i = 0; i < kBytes; i += 4096) static_cast<volatile char*>(block)[i] = 1;
+  };
+  char* first = static_cast<char*>(std::malloc(kBytes));
+  ASSERT_NE(first, nullptr);
+  const long at_start = minorFaults();
+  touch(first);
+  const long first_faults = minorFaults() - at_start;
+  std::free(first);
+  const long before = minorFaults();
+  char* second = static_cast<char*>(std::malloc(kBytes));
+  ASSERT_NE(second, nullptr);
+  touch(second);
+  const long faults = minorFaults() - before;
+  std::free(second);
+  // (in 4 KiB pages, or 2 MiB ones where transparent huge pages are always on)
+  EXPECT_GE(first_faults, 32) << "a new block's pages fault in: the measurement works";
+  EXPECT_LT(10 * faults, first_faults) << "the block's pages came back with it";
+}
 
 int active(const constraints::ConstraintSnapshot& s) {
   int n = 0;

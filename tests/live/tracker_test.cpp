@@ -189,6 +189,16 @@ TEST(BoxTracker, MoreObjectsThanSlotsAreCountedNotDropped) {
   EXPECT_EQ(u.seen, 2);
   EXPECT_EQ(u.overflow, 1);
   EXPECT_EQ(snap.boxes.size(), 2u);
+  EXPECT_EQ(snap.untracked, 1) << "the snapshot says an obstacle is missing from it";
+  // once one leaves, every obstacle has a slot again: the gone one's slot is freed by the update
+  // that forgets it, and taken in the next
+  const std::vector<constraints::Box> two = {box(1, {0.5, 0, 0.05}, yaw(0), s), box(3, {0.7, 0, 0.05}, yaw(0), s)};
+  auto later = tracker.update(two, o.forget_after_s + 0.1, 1, &snap);
+  EXPECT_EQ(later.forgotten, 1);
+  later = tracker.update(two, o.forget_after_s + 0.2, 2, &snap);
+  EXPECT_EQ(later.overflow, 0);
+  EXPECT_EQ(later.started, 1);
+  EXPECT_EQ(snap.untracked, 0);
 }
 
 TEST(BoxTracker, WithoutVelocityEstimationEveryVelocityIsZero) {

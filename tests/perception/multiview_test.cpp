@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "../common/look_at.hpp"
@@ -265,6 +266,84 @@ TEST(Multiview, MaskDepthSharesCountValidPixels) {
   EXPECT_GT(shares[0].second.mask_pixels, 100u);
   EXPECT_EQ(shares[0].second.valid_pixels, 0u);
   EXPECT_EQ(shares[1].second.valid_pixels, shares[1].second.mask_pixels);
+}
+
+// maskRegions (one pass for all ids) against a scan of the mask per id: rectangles and counts of
+// ids in blobs, in speckles, split into parts, at the border, with large values; and no ids.
+TEST(Multiview, MaskRegionsMatchAScanPerId) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    InstanceMask m;
+    m.width = 37 + trial * 7;
+    m.height = 23 + trial * 3;
+    m.ids.assign(static_cast<std::size_t>(m.width * m.height), 0);
+    std::uniform_int_distribution<int> u(0, m.width - 1), v(0, m.height - 1), id_of(1, 6);
+    const std::uint32_t ids[] = {0, 1, 2, 7, 300, 65535, 4000000000u};
+    for (int blob = 0; blob < 8; ++blob) {
+      const int u0 = u(rng), v0 = v(rng), u1 = std::min(m.width, u0 + 1 + u(rng) / 3), v1 = std::min(m.height, v0 + 1 + v(rng) / 3);
+      const std::uint32_t id = ids[id_of(rng)];
+      for (int y = v0; y < v1; ++y)
+        for (int x = u0; x < u1; ++x) m.ids[static_cast<std::size_t>(y * m.width + x)] = id;
+    }
+    for (int speck = 0; speck < 30; ++speck) m.ids[static_cast<std::size_t>(v(rng) * m.width + u(rng))] = ids[id_of(rng)];
+    const std::vector<MaskRegion> regions = maskRegions(m);
+    std::vector<std::uint32_t> present;
+    for (const std::uint32_t id : m.ids)
+      if (id != 0 && std::find(present.begin(), present.end(), id) == present.end()) present.push_back(id);
+    std::sort(present.begin(), present.end());
+    ASSERT_EQ(regions.size(), present.size()) << trial;
+    for (std::size_t k = 0; k < present.size(); ++k) {
+      MaskRegion expected;
+      expected.id = present[k];
+      expected.u0 = m.width, expected.v0 = m.height;
+      for (int y = 0; y < m.height; ++y)
+        for (int x = 0; x < m.width; ++x)
+          if (m.at(x, y) == present[k]) {
+            expected.u0 = std::min(expected.u0, x), expected.u1 = std::max(expected.u1, x);
+            expected.v0 = std::min(expected.v0, y), expected.v1 = std::max(expected.v1, y);
+            ++expected.pixels;
+          }
+      const MaskRegion& got = regions[k];
+      EXPECT_EQ(got.id, expected.id);
+      EXPECT_EQ(got.u0, expected.u0) << expected.id;
+      EXPECT_EQ(got.u1, expected.u1) << expected.id;
+      EXPECT_EQ(got.v0, expected.v0) << expected.id;
+      EXPECT_EQ(got.v1, expected.v1) << expected.id;
+      EXPECT_EQ(got.pixels, expected.pixels) << expected.id;
+    }
+  }
+  EXPECT_TRUE(maskRegions(InstanceMask{}).empty());
+}
+
+// The valid-depth counts compare float depths against the double limits: depths one float step
+// either side of each limit, exactly at it, 0, NaN and infinity, against the comparison in double.
+TEST(Multiview, MaskDepthSharesCountDepthsAtTheLimitsAsDoubleComparisonsDo) {
+  // limits whose nearest float lies above them (0.1, 1.1), below (0.7), or is them (2.5)
+  for (const auto& [min_m, max_m] : {std::pair<double, double>{0.1, 2.5}, std::pair<double, double>{0.7, 1.1}}) {
+    PipelineOptions o;
+    o.depth_min_m = min_m;
+    o.depth_max_m = max_m;
+    const float lo = static_cast<float>(min_m), hi = static_cast<float>(max_m);
+    const float inf = std::numeric_limits<float>::infinity();
+    const std::vector<float> depths = {lo, std::nextafter(lo, 0.0f), std::nextafter(lo, inf), hi, std::nextafter(hi, 0.0f),
+                                       std::nextafter(hi, inf), 0.0f, -1.0f, std::nanf(""), inf, 1.0f, 0.9f};
+    View view;
+    view.depth.width = view.mask.width = static_cast<int>(depths.size());
+    view.depth.height = view.mask.height = 2;
+    view.depth.depth_m = depths;
+    view.depth.depth_m.insert(view.depth.depth_m.end(), depths.begin(), depths.end());
+    view.mask.ids.assign(depths.size(), 3);
+    view.mask.ids.insert(view.mask.ids.end(), depths.size(), 0);  // the second row: no object
+    std::size_t expected = 0;
+    for (const float z : depths) expected += z > 0 && z >= o.depth_min_m && z <= o.depth_max_m;
+    ASSERT_GE(expected, 3u);
+    ASSERT_LE(expected, depths.size() - 5);
+    const auto shares = countMaskDepths({view, view}, o);
+    ASSERT_EQ(shares.size(), 1u);
+    EXPECT_EQ(shares[0].first, 3u);
+    EXPECT_EQ(shares[0].second.mask_pixels, 2 * depths.size());
+    EXPECT_EQ(shares[0].second.valid_pixels, 2 * expected) << min_m << " " << max_m;
+  }
 }
 
 TEST(Multiview, NearestClusterIsKept) {

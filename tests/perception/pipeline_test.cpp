@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <limits>
 #include <random>
@@ -82,6 +83,8 @@ TEST(Pipeline, BadOptionsAreRefusedByName) {
       {"silhouette_min_component_px", &PipelineOptions::silhouette_min_component_px},
       {"outlier_neighbours", &PipelineOptions::outlier_neighbours},
       {"background_stride_px", &PipelineOptions::background_stride_px},
+      {"object_stride_px", &PipelineOptions::object_stride_px},
+      {"object_border_px", &PipelineOptions::object_border_px},
       {"threads", &PipelineOptions::threads}};
   for (const auto& [name, member] : ints) {
     PipelineOptions o;
@@ -91,6 +94,9 @@ TEST(Pipeline, BadOptionsAreRefusedByName) {
   PipelineOptions o;
   o.hull_stride_px = 0;  // a stride of 0 would cast no rays
   EXPECT_EQ(keys(checkPipelineOptions(o)), std::vector<std::string>{"hull_stride_px"});
+  o = {};
+  o.object_stride_px = 0;  // and one of 0 would lift nothing
+  EXPECT_EQ(keys(checkPipelineOptions(o)), std::vector<std::string>{"object_stride_px"});
   o = {};
   o.depth_max_m = 0.05;  // below depth_min_m
   EXPECT_EQ(keys(checkPipelineOptions(o)), std::vector<std::string>{"depth_max_m"});
@@ -187,6 +193,109 @@ TEST(Pipeline, LiftingThroughAFisheyeModel) {
     worst = std::max(worst, std::abs(px->x() - std::round(px->x())) + std::abs(px->y() - std::round(px->y())));
   }
   EXPECT_LT(worst, 1e-6);
+}
+
+// A ray table gives the points lifting through the model gives, to the bit, for a plumb-bob and a
+// wide fisheye lens (whose corners have no ray: dropped as out of range either way); a table
+// built for other intrinsics is not used.
+TEST(Pipeline, RayTablesLiftExactlyAsTheCameraModelDoes) {
+  for (const auto model : {calib::DistortionModel::kPlumbBob, calib::DistortionModel::kFisheye}) {
+    auto cam = downCamera();
+    cam.model.distortion_model = model;
+    if (model == calib::DistortionModel::kPlumbBob) {
+      cam.model.distortion = {-0.2, 0.05, 0.001, -0.001, 0.01};
+    } else {
+      cam.model.distortion = {0.01, -0.002, 0.0, 0.0, 0.0};
+      cam.model.K(0, 0) = cam.model.K(1, 1) = 50;  // 90 degrees inside the image
+    }
+    PipelineOptions o;
+    o.erode_px = 0;
+    o.discontinuity_abs_m = 1.0;
+    View view = blockView(cam, 0, cam.model.width, 0, cam.model.height, 0.2);
+    // depths that vary, so that a table that were off by a pixel would show
+    for (std::size_t i = 0; i < view.depth.depth_m.size(); ++i) view.depth.depth_m[i] += 1e-4f * static_cast<float>(i % 97);
+    const auto table = makeRayTable(cam.model);
+    ASSERT_TRUE(table->matches(cam.model));
+    const LiftedView through_model = liftView(cam, view, o);
+    const LiftedView through_table = liftView(cam, view, o, table.get());
+    ASSERT_EQ(through_model.points.size(), 1u);
+    ASSERT_GT(through_model.points[0].cols(), 1000);
+    EXPECT_TRUE(sameMatrix(through_table.points[0], through_model.points[0])) << calib::toString(model);
+    EXPECT_TRUE(sameMatrix(through_table.background, through_model.background)) << calib::toString(model);
+    EXPECT_EQ(through_table.rejected_range, through_model.rejected_range);
+    if (model == calib::DistortionModel::kFisheye) {
+      EXPECT_GT(through_table.rejected_range, 0u);
+    }
+    // other intrinsics: the table does not match and is not used
+    SceneCamera other = cam;
+    other.model.K(0, 2) += 3.0;
+    EXPECT_FALSE(table->matches(other.model));
+    EXPECT_TRUE(sameMatrix(liftView(other, view, o, table.get()).points[0], liftView(other, view, o).points[0]));
+  }
+  // a pinhole needs none (its closed form is as fast); the bundled scenes' cameras are distorted
+  const auto pinhole = oneCameraScene();
+  EXPECT_EQ(makePipelineCache(pinhole).rays.front(), nullptr);
+  const auto scene = readSceneDescription(std::string(TANGENT_SOURCE_DIR) + "/data/scenes/tabletop_small").value();
+  const PipelineCache cache = makePipelineCache(scene);
+  ASSERT_EQ(cache.rays.size(), scene.cameras.size());
+  const auto views = loadViews(scene).value();
+  const auto with = runScenePipeline(scene, views, PipelineOptions{}, &cache).value();
+  const auto without = runScenePipeline(scene, views, PipelineOptions{}).value();
+  ASSERT_EQ(with.fits.size(), without.fits.size());
+  for (std::size_t i = 0; i < with.fits.size(); ++i) {
+    EXPECT_EQ(with.fits[i].box.center_base, without.fits[i].box.center_base) << with.fits[i].name;
+    EXPECT_EQ(with.fits[i].box.size_m, without.fits[i].box.size_m) << with.fits[i].name;
+  }
+}
+
+// object_stride_px n lifts the object pixels at every n-th column and row (u and v multiples of
+// n) and those in the ring at the mask's edge (object_border_px), nothing else; mask counts stay
+// whole, and the depth shares (what decides points or visual hull) come out as with every pixel.
+TEST(Pipeline, ObjectStrideLiftsEveryNthPixelAndKeepsTheShares) {
+  const auto cam = downCamera();
+  PipelineOptions o;
+  o.erode_px = 0;
+  o.discontinuity_abs_m = 1.0;
+  const View view = blockView(cam, 61, 100, 40, 81, 0.1);  // 39 x 41 pixels from odd and even edges
+  for (const int stride : {1, 2, 3}) {
+    o.object_stride_px = stride;
+    const LiftedView lifted = liftView(cam, view, o);
+    ASSERT_EQ(lifted.points.size(), 1u);
+    EXPECT_EQ(lifted.mask_pixels, std::vector<std::size_t>{39 * 41});
+    // with a stride, the ring next to the mask's edge at full resolution: erode_px is 0 here, so
+    // the pixels within 1 + object_border_px of the block's edge, counting its outermost as 0
+    const auto ring = [&](int u, int v) {
+      const int inward = std::min({u - 61, 99 - u, v - 40, 80 - v});
+      return stride > 1 && inward < 1 + o.object_border_px;
+    };
+    int expected = 0;
+    for (int v = 40; v < 81; ++v)
+      for (int u = 61; u < 100; ++u) expected += (u % stride == 0 && v % stride == 0) || ring(u, v);
+    ASSERT_EQ(lifted.points[0].cols(), expected) << stride;
+    for (Eigen::Index i = 0; i < lifted.points[0].cols(); ++i) {
+      const auto px = cam.model.project(cam.model.T_base_camera.inverse() * lifted.points[0].col(i));
+      ASSERT_TRUE(px);
+      const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
+      EXPECT_TRUE((u % stride == 0 && v % stride == 0) || ring(u, v)) << u << " " << v;
+    }
+  }
+  const auto scene = readSceneDescription(std::string(TANGENT_SOURCE_DIR) + "/data/scenes/tabletop_small").value();
+  const auto views = loadViews(scene).value();
+  PipelineOptions every, sampled;
+  sampled.object_stride_px = 2;
+  const auto a = runScenePipeline(scene, views, every).value();
+  const auto b = runScenePipeline(scene, views, sampled).value();
+  ASSERT_EQ(a.clouds.size(), b.clouds.size());
+  for (std::size_t i = 0; i < a.clouds.size(); ++i) {
+    ASSERT_EQ(a.clouds[i].id, b.clouds[i].id);
+    EXPECT_EQ(a.clouds[i].shares.mask_pixels, b.clouds[i].shares.mask_pixels) << a.clouds[i].name;
+    EXPECT_NEAR(b.clouds[i].shares.consistent(), a.clouds[i].shares.consistent(), 0.01) << a.clouds[i].name;
+    // a quarter of the points, and the ring at the mask's edge
+    EXPECT_GT(b.clouds[i].raw_points, a.clouds[i].raw_points / 4) << a.clouds[i].name;
+    EXPECT_LT(b.clouds[i].raw_points, a.clouds[i].raw_points / 2) << a.clouds[i].name;
+  }
+  ASSERT_EQ(a.fits.size(), b.fits.size());
+  for (std::size_t i = 0; i < a.fits.size(); ++i) EXPECT_EQ(a.fits[i].source.method, b.fits[i].source.method) << a.fits[i].name;
 }
 
 TEST(Pipeline, ErosionRejectsPixelsNearMaskEdges) {

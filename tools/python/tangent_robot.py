@@ -30,7 +30,7 @@ REQUEST_MAGIC = b"TGQ1"
 REPLY_MAGIC = b"TGA1"
 TOUCHING_CAPACITY = 16
 STATUSES = ("ok", "scaled", "infeasible", "invalid", "stale")
-STALE_BITS = {1: "action", 2: "state", 4: "perception"}
+STALE_BITS = {1: "action", 2: "state", 4: "perception", 8: "perception incomplete"}
 
 _REQUEST_HEAD = struct.Struct("<4sIQdd")        # magic, dof, sequence, state time, action time
 _REPLY_HEAD = struct.Struct("<4sIQBBBBiddd")    # magic, dof, sequence, status, stale bits, touching, 0, k_max_row, k_max, age, time

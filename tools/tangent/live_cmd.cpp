@@ -49,7 +49,7 @@ struct LiveCmdOptions {
   double duration_s = 0, wait_s = 30, max_message_mb = 256;
   double rate_hz = 1000, latency_s = 0.03, sync_tolerance_s = 0.02;
   bool realtime = false, no_tracking = false;
-  int max_objects = 16, threads = 0;
+  int max_objects = 16, threads = 0, object_stride = 2;
   ReplayOptions policy;  // chunk, execute, policy rate, interpolation
 };
 
@@ -166,6 +166,7 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   }
   live::LiveOptions live_options;
   live_options.pipeline.threads = o.threads;
+  live_options.pipeline.object_stride_px = o.object_stride;
   live_options.pipeline.source_scene = scene_path;
   live_options.sync_tolerance_s = o.sync_tolerance_s;
   live_options.tracker.capacity = o.max_objects;
@@ -562,6 +563,8 @@ void addLiveCommand(CLI::App& app) {
   live->add_option("--max-objects", o->max_objects, "live box slots (default 16)")->check(CLI::Range(1, 1024));
   live->add_flag("--no-tracking", o->no_tracking, "boxes without velocities (no drift, no anticipation): for comparison");
   live->add_option("--threads", o->threads, "perception worker threads (0: one per core)")->check(CLI::Range(0, 256));
+  live->add_option("--object-stride", o->object_stride,
+                   "lift every n-th object pixel in u and v (default 2; tangent scene uses 1)")->check(CLI::Range(1, 8));
   live->add_option("--policy-rate", o->policy.policy_rate_hz, "space the CSV rows at this rate instead of their t")
       ->check(finiteRange(0.1, 20000.0));
   live->add_option("--chunk", o->policy.chunk, "actions per policy chunk")->check(CLI::Range(1, 1000));

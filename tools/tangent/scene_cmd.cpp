@@ -186,6 +186,8 @@ void addSceneCommand(CLI::App& app) {
   cmd->add_option("--voxel", args->options.voxel_m, "voxel size (m) for each object's cloud; 0 = off")
       ->check(finiteRange(0.0, 0.1))->capture_default_str();
   cmd->add_option("--erode", args->options.erode_px, "mask erosion (pixels)")->check(CLI::Range(0, 50))->capture_default_str();
+  cmd->add_option("--object-stride", args->options.object_stride_px,
+                  "lift every n-th object pixel in u and v (tangent live uses 2)")->check(CLI::Range(1, 8))->capture_default_str();
   cmd->add_option("--min-points", args->options.min_points, "objects with fewer fused points are skipped")
       ->capture_default_str();
   cmd->add_option("--depth-min", args->options.depth_min_m, "nearest depth used (m)")->check(finiteRange(0.0, 100.0))

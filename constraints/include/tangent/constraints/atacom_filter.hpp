@@ -73,7 +73,8 @@ struct TouchingRows {
 };
 
 // Which inputs made a step stale (FilterStep::stale_inputs, a bit set).
-enum StaleInput : int { kStaleAction = 1, kStaleState = 2, kStalePerception = 4 };
+// kPerceptionIncomplete: the snapshot in use has obstacles without a slot (ConstraintSnapshot::untracked).
+enum StaleInput : int { kStaleAction = 1, kStaleState = 2, kStalePerception = 4, kPerceptionIncomplete = 8 };
 
 struct FilterStep {
   FilterStatus status = FilterStatus::kOk;
@@ -167,6 +168,7 @@ class AtacomFilter {
   std::vector<int> touching_;
   bool has_snapshot_ = false;
   double capture_time_s_ = 0;
+  int untracked_ = 0;  // the snapshot's ConstraintSnapshot::untracked
 };
 
 }  // namespace tangent::constraints

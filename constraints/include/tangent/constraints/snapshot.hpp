@@ -38,6 +38,9 @@ struct ConstraintSnapshot {
   // camera of the frame set), not when perception finished
   double capture_time_s = 0;
   long long sequence = -1;     // frame set index; -1: nothing perceived yet
+  // obstacles perceived that found no free slot (more than the capacity): in no row, so the
+  // filter brakes while this is not 0 (constraints/README.md#live-boxes-and-stale-perception)
+  int untracked = 0;
   std::vector<LiveBox> boxes;  // one per slot; the size is the capacity and never changes
 };
 

@@ -33,7 +33,13 @@ struct FrameSet {
 };
 
 struct LiveOptions {
-  perception::PipelineOptions pipeline;
+  // tangent scene's options, but object pixels sampled every other column and row
+  // (PipelineOptions::object_stride_px): a quarter of the lifting for boxes within a millimetre
+  perception::PipelineOptions pipeline = [] {
+    perception::PipelineOptions o;
+    o.object_stride_px = 2;
+    return o;
+  }();
   TrackerOptions tracker;
   // cameras whose capture time is older than the newest camera's by more than this are dropped
   // from the set (a late camera is not waited for)
@@ -43,7 +49,18 @@ struct LiveOptions {
   // time-stamping fault, and its points would land in the wrong place
   double pose_jump_m = 0.05;
   double pose_jump_rad = 0.2;
+  // create() calls retainFreedMemory() (process-wide; see there)
+  bool retain_freed_memory = true;
 };
+
+// Keeps memory that is freed in the process for its next allocation (glibc: no mmap for large
+// blocks, no trimming of the heap). A frame set allocates and frees tens of megabytes (images,
+// clouds, masks); by default glibc hands large blocks back to the kernel at free(), so every frame
+// set faulted its pages in again, a third of the time of a 3x1280x720 set
+// (tests/benchmarks/live_benchmark.cpp). Process-wide and not undone: it is for a process that
+// runs live mode; the memory kept is the peak of one frame set. Returns false where it has no
+// effect (not glibc, or a sanitizer's allocator).
+bool retainFreedMemory();
 
 // What happened to one frame set, for the live log and the tests.
 struct FrameOutcome {
@@ -87,6 +104,7 @@ class LivePerception {
   LiveOptions options_;
   BoxTracker tracker_;
   std::optional<constraints::ConstraintSet> static_;
+  perception::PipelineCache cache_;  // the cameras' ray tables, built once
   std::vector<std::optional<Eigen::Isometry3d>> last_pose_;  // per camera, moving cameras only
   bool any_ = false;
   double last_capture_s_ = 0;

@@ -32,7 +32,9 @@ struct TrackerUpdate {
   int held = 0;          // objects missing from it, kept grown
   int started = 0;       // new tracks
   int forgotten = 0;     // tracks that left their slot
-  int overflow = 0;      // boxes without a free slot: NOT in the snapshot (raise TrackerOptions::capacity)
+  // boxes without a free slot: not in the snapshot, whose `untracked` says so, and the filter
+  // brakes (raise TrackerOptions::capacity)
+  int overflow = 0;
 };
 
 // The signed permutation of `R`'s columns (a rotation, determinant +1) closest to `R_reference`

@@ -35,9 +35,7 @@ ViewVerdict viewVerdict(const calib::CameraModel& camera, const View& view, std:
 std::vector<ConsistencyRejections> enforceConsistency(const SceneDescription& scene, const std::vector<View>& views,
                                                       std::vector<LiftedView>* lifted, const PipelineOptions& options);
 
-// Mask pixels and pixels with a depth in range, per id, over all views (consistent_points left 0).
-std::vector<std::pair<std::uint32_t, DepthShares>> countMaskDepths(const std::vector<View>& views,
-                                                                   const PipelineOptions& options);
+
 
 // Keeps the points of `cloud` (seen by one camera, `camera`) in the cluster nearest that camera:
 // cells of cluster_cell_m, 26-connected; candidates hold at least cluster_min_share of the points.
@@ -52,6 +50,28 @@ struct HullResult {
   std::size_t constraining_cameras = 0;  // cameras whose masks hold the object
 };
 
+// Each id's bounding rectangle and pixel count in one mask, found in one pass over it: the
+// silhouette and hull stages need them for every object in every view, and a pass per object
+// and view was a fifth of live perception's time.
+struct MaskRegion {
+  std::uint32_t id = 0;
+  int u0 = 0, v0 = 0, u1 = -1, v1 = -1;  // inclusive pixel rectangle
+  std::size_t pixels = 0;
+  std::size_t valid_pixels = 0;  // regionsWithDepths: of them, depths in range (else 0)
+};
+std::vector<MaskRegion> maskRegions(const InstanceMask& mask);  // by id, ascending, without 0
+// The same, with each id's pixels whose depth lies in [depth_min_m, depth_max_m] counted in the
+// same pass (the pipeline scans each mask once for its lifting, its depth shares and these).
+std::vector<MaskRegion> regionsWithDepths(const View& view, const PipelineOptions& options);
+// maskRegions of every view, by position in `views`; what the two functions below may be given
+using ViewRegions = std::vector<std::vector<MaskRegion>>;
+
+// Mask pixels and pixels with a depth in range, per id, over all views (consistent_points left 0).
+std::vector<std::pair<std::uint32_t, DepthShares>> countMaskDepths(const std::vector<View>& views,
+                                                                   const PipelineOptions& options);
+// The same from regionsWithDepths of every view.
+std::vector<std::pair<std::uint32_t, DepthShares>> mergeDepthShares(const ViewRegions& regions);
+
 // The visual hull of object `id`: samples along the rays of its (dilated) mask in the view with
 // the most mask pixels, kept where no other view contradicts them (the cone test of viewVerdict
 // on hull_mask_px-dilated masks), between depth_min_m and support_depth_m into the table plane,
@@ -61,12 +81,13 @@ struct HullResult {
 // survives.
 Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<View>& views, std::uint32_t id,
                               const std::optional<constraints::Plane>& table,
-                              const std::optional<constraints::Workspace>& workspace, const PipelineOptions& options);
+                              const std::optional<constraints::Workspace>& workspace, const PipelineOptions& options,
+                              const ViewRegions* regions = nullptr);
 
 // Grows *box along its own axes until, in every view, the ray of every vertex of the convex hull
 // of the object's mask (undistorted, specks below silhouette_min_component_px ignored) meets it;
 // a ray that misses adds its point nearest the box. Returns the largest growth of any side (m).
 double coverSilhouettes(OrientedBox* box, const SceneDescription& scene, const std::vector<View>& views,
-                        std::uint32_t id, const PipelineOptions& options);
+                        std::uint32_t id, const PipelineOptions& options, const ViewRegions* regions = nullptr);
 
 }  // namespace tangent::perception

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,17 @@ struct PipelineOptions {
   // masks shrink by this many pixels: SAM2 masks are a pixel off at edges; depth mixing at edges
   // is caught by the discontinuity test below, so more erosion only shrinks silhouettes
   int erode_px = 1;
+  // object pixels are lifted at every n-th column of every n-th row. 1 (tangent scene): all of
+  // them. The clouds are thinned to one centroid per voxel_m anyway, and a pixel at 1 m spans
+  // about a millimetre on a 1280-wide camera, so 2 (tangent live) still puts several samples in
+  // each 4 mm voxel per view for a quarter of the work; silhouettes, mask counts and depth
+  // shares still use every pixel (perception/README.md#sampled-object-pixels)
+  int object_stride_px = 1;
+  // with object_stride_px > 1, pixels within this of the erosion band (within erode_px +
+  // object_border_px of an id change) are lifted whatever their column and row: the points that
+  // set a box's extent lie at the silhouette, where the surface turns away, and sampled every
+  // other pixel there the bundled cylinders' boxes missed up to 1.2 mm of their surface
+  int object_border_px = 1;
   double depth_min_m = 0.1;            // measurements outside [min, max] are dropped
   double depth_max_m = 6.0;
   // a pixel whose depth differs from a 4-neighbour by more than abs + rel * z is a flying pixel
@@ -101,7 +113,13 @@ struct LiftedView {
   std::vector<std::uint32_t> ids;          // every id in the mask, sorted, without 0
   std::vector<Eigen::Matrix3Xd> points;    // points[i]: the points of ids[i] (may be empty)
   std::vector<std::size_t> mask_pixels;    // mask_pixels[i]: pixels of ids[i] in the mask
-  Eigen::Matrix3Xd background;             // sub-sampled points outside every mask
+  // weights[i][c]: the mask pixels point c of ids[i] stands for (1 without a stride; with one,
+  // about its square on the sampled columns and rows, 1 in the ring at the edge): what the
+  // depth shares count (DepthShares::consistent_points)
+  std::vector<std::vector<float>> weights;
+  // sub-sampled points outside every mask, for the plane search: none when there is none
+  // (options.table given, or detect_plane false)
+  Eigen::Matrix3Xd background;
   std::size_t rejected_range = 0, rejected_edge = 0, rejected_flying = 0;
 };
 
@@ -127,6 +145,8 @@ struct ObjectCloud {
   std::vector<std::size_t> views;          // camera indices that contributed points
   std::size_t raw_points = 0;              // before cleaning
   std::size_t mask_pixels = 0;             // over all views
+  // per point of points_base until cleaning: LiftedView::weights (empty after cleanCloud)
+  std::vector<float> weights;
   DepthShares shares;                      // mask pixels, valid and consistent depths
   std::size_t cameras_seeing = 0;          // cameras whose masks hold the object
 };
@@ -169,9 +189,31 @@ struct SceneResult {
   StageTimes times;
 };
 
+// One camera's undistorted ray (x/z, y/z) for every pixel: lifting a pixel through a distorted
+// model is then a multiply instead of an iterative undistortion, with the same result to the bit.
+// Building one costs about what lifting every pixel once does, so it pays only over many frames
+// of one camera (live mode).
+struct RayTable {
+  calib::CameraModel intrinsics;    // the model it was built for (its pose plays no part)
+  std::vector<Eigen::Vector2d> xy;  // row-major, width x height; NaN where the model has no ray
+  // the same size, K, distortion model and coefficients
+  bool matches(const calib::CameraModel& model) const;
+};
+std::shared_ptr<const RayTable> makeRayTable(const calib::CameraModel& model);
+
+// What runScenePipeline can reuse from one frame set of a scene to the next.
+struct PipelineCache {
+  // by camera index; null (or a table that does not match the camera): lifted through the model
+  std::vector<std::shared_ptr<const RayTable>> rays;
+};
+// Ray tables for the scene's distorted cameras (a pinhole's closed form is as fast as a table).
+PipelineCache makePipelineCache(const SceneDescription& scene);
+
 // Lift the masked pixels of one view into the base frame (undistorting pixel coordinates),
 // rejecting eroded edges, out-of-range depths and flying pixels.
-LiftedView liftView(const SceneCamera& camera, const View& view, const PipelineOptions& options);
+// With `rays` (a table that matches the camera), through the table: the same points.
+LiftedView liftView(const SceneCamera& camera, const View& view, const PipelineOptions& options,
+                    const RayTable* rays = nullptr);
 
 // Gather each id's points over all views (SAM2 video tracking gives the same id in every view).
 std::vector<ObjectCloud> fuseObjects(const SceneDescription& scene, const std::vector<LiftedView>& views);
@@ -210,8 +252,8 @@ Result<std::vector<View>> loadViews(const SceneDescription& scene, const Progres
 Diagnostics checkPipelineOptions(const PipelineOptions& options);
 
 // Views -> constraint set. Errors: bad options (checkPipelineOptions), no views, a view whose
-// camera is invalid, nothing usable.
+// camera is invalid, nothing usable. `cache` (optional) gives ray tables.
 Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::vector<View>& views,
-                                     const PipelineOptions& options);
+                                     const PipelineOptions& options, const PipelineCache* cache = nullptr);
 
 }  // namespace tangent::perception
