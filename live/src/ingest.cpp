@@ -242,9 +242,27 @@ Result<IngestServer> IngestServer::listen(const std::string& address, std::size_
 
 IngestServer::IngestServer(IngestServer&& other) noexcept
     : fd_(other.fd_), port_(other.port_), address_(std::move(other.address_)), unix_path_(std::move(other.unix_path_)),
-      max_payload_(other.max_payload_), stop_(other.stop_.load()), stats_(other.stats_) {
+      max_payload_(other.max_payload_), stop_(other.stop_.load()) {
+  const IngestStats s = other.stats();
+  counts_.connections = s.connections;
+  counts_.messages = s.messages;
+  counts_.refused = s.refused;
+  counts_.cut_off = s.cut_off;
+  counts_.closed_for_bad_header = s.closed_for_bad_header;
+  counts_.bytes = s.bytes;
   other.fd_ = -1;
   other.unix_path_.clear();
+}
+
+IngestStats IngestServer::stats() const {
+  IngestStats s;
+  s.connections = counts_.connections.load(std::memory_order_relaxed);
+  s.messages = counts_.messages.load(std::memory_order_relaxed);
+  s.refused = counts_.refused.load(std::memory_order_relaxed);
+  s.cut_off = counts_.cut_off.load(std::memory_order_relaxed);
+  s.closed_for_bad_header = counts_.closed_for_bad_header.load(std::memory_order_relaxed);
+  s.bytes = counts_.bytes.load(std::memory_order_relaxed);
+  return s;
 }
 
 IngestServer::~IngestServer() {
@@ -261,7 +279,7 @@ void IngestServer::run(const perception::SceneDescription& scene, const std::fun
     if (::poll(&listening, 1, kPollMs) <= 0) continue;
     const int client = ::accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC);
     if (client < 0) continue;
-    ++stats_.connections;
+    ++counts_.connections;
     std::uint8_t header[kIngestHeaderBytes];
     std::size_t have = 0, need = kIngestHeaderBytes;
     bool in_payload = false;
@@ -273,19 +291,19 @@ void IngestServer::run(const perception::SceneDescription& scene, const std::fun
       if (got <= 0) {
         if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
         if (have > 0 || in_payload) {
-          ++stats_.cut_off;
+          ++counts_.cut_off;
           log("ingest: the sender disconnected in the middle of a message (" + std::to_string(have) + " of " +
               std::to_string(need) + (in_payload ? " payload" : " header") + " bytes); dropped");
         }
         break;
       }
-      stats_.bytes += got;
+      counts_.bytes += got;
       have += static_cast<std::size_t>(got);
       if (have < need) continue;
       if (!in_payload) {
         auto length = decodeHeader(header, max_payload_);
         if (!length) {
-          ++stats_.closed_for_bad_header;
+          ++counts_.closed_for_bad_header;
           log("ingest: " + length.message() + "; closing the connection");
           break;
         }
@@ -297,10 +315,10 @@ void IngestServer::run(const perception::SceneDescription& scene, const std::fun
       }
       auto decoded = decodeFrameSet(payload.data(), payload.size(), scene);
       if (decoded) {
-        ++stats_.messages;
+        ++counts_.messages;
         sink(std::move(decoded).value());
       } else {
-        ++stats_.refused;
+        ++counts_.refused;
         log("ingest: message refused: " + decoded.message());
       }
       in_payload = false;

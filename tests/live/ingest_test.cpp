@@ -245,7 +245,7 @@ void serveAndCheck(const std::string& address) {
   ::close(fd);
   server->stop();
   thread.join();
-  const IngestStats& st = server->stats();
+  const IngestStats st = server->stats();
   EXPECT_EQ(st.connections, 3);
   EXPECT_EQ(st.messages, 4);
   EXPECT_EQ(st.refused, 1);

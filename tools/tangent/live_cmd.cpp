@@ -491,7 +491,7 @@ int runLive(const LiveCmdOptions& o, std::ostream& out, std::ostream& err) {
   if (auto e = detail::writeTextFileAtomic(o.output, csv.str()); !e.empty()) return fail(e.front().str());
   char line[200];
   if (ingest) {
-    const live::IngestStats& st = server->stats();
+    const live::IngestStats st = server->stats();
     out << "live from " << o.ingest << " (" << scene->cameras.size() << " cameras) on the wall clock, filter at " << 1 / dt
         << " Hz\n";
     std::snprintf(line, sizeof line, "ingest: %ld connections, %ld frame sets, %ld refused, %ld cut off, %ld closed for a bad header, %.1f MB\n",

@@ -62,8 +62,8 @@ class IngestServer {
   void run(const perception::SceneDescription& scene, const std::function<void(FrameSet&&)>& sink,
            const std::function<void(const std::string&)>& log);
   void stop() { stop_.store(true); }
-  // read after run() returned (or from its thread)
-  const IngestStats& stats() const { return stats_; }
+  // the counts so far; from any thread, while run() runs too (each count is read atomically)
+  IngestStats stats() const;
 
  private:
   IngestServer() = default;
@@ -72,7 +72,11 @@ class IngestServer {
   std::string address_, unix_path_;
   std::size_t max_payload_ = 0;
   std::atomic<bool> stop_{false};
-  IngestStats stats_;
+  // IngestStats, counted by run() and read by stats() from other threads
+  struct Counters {
+    std::atomic<long> connections{0}, messages{0}, refused{0}, cut_off{0}, closed_for_bad_header{0}, bytes{0};
+  };
+  Counters counts_;
 };
 
 }  // namespace tangent::live
