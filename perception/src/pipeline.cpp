@@ -320,9 +320,9 @@ ViewMasks prepareView(const View& view, const PipelineOptions& options) {
 // The surviving pixels of rows [v0, v1) of a view, by slot of ViewMasks::ids, in raster order.
 struct Rows {
   std::vector<std::vector<Accepted>> accepted;
-  // per slot, the mask pixels looked at and those lifted: in the ring at the edge (all of them),
-  // and outside it on the sampled columns and rows (all pixels without a stride)
-  std::vector<std::size_t> lattice_looked, lattice_lifted, ring_looked, ring_lifted;
+  // per slot, the mask pixels looked at: in the ring at the edge (all of them), and outside it on
+  // the sampled columns and rows (all pixels without a stride)
+  std::vector<std::size_t> lattice_looked, ring_looked;
   std::vector<Accepted> background;
   std::size_t rejected_range = 0, rejected_edge = 0, rejected_flying = 0;
 };
@@ -333,7 +333,8 @@ Rows selectRows(const View& view, const ViewMasks& masks, const PipelineOptions&
   const std::size_t width = static_cast<std::size_t>(std::max(0, depth.width));
   Rows out;
   out.accepted.resize(masks.ids.size());
-  for (auto* c : {&out.lattice_looked, &out.lattice_lifted, &out.ring_looked, &out.ring_lifted}) c->assign(masks.ids.size(), 0);
+  out.lattice_looked.assign(masks.ids.size(), 0);
+  out.ring_looked.assign(masks.ids.size(), 0);
   // room for the band's share of each id's pixels (a guess: ids are not spread evenly over rows)
   const int height = std::max(1, depth.height);
   for (std::size_t k = 0; k < masks.ids.size(); ++k)
@@ -382,22 +383,17 @@ Rows selectRows(const View& view, const ViewMasks& masks, const PipelineOptions&
         const auto slot = static_cast<std::int32_t>(std::lower_bound(masks.ids.begin(), masks.ids.end(), id) -
                                                     masks.ids.begin());
         const auto k = static_cast<std::size_t>(slot);
-        std::vector<Accepted>& lifted = out.accepted[k];
         if (border) {
           for (int x = u; x < end; ++x) {
             // every ring pixel is looked at and stands for itself, on the stride or not
             const bool ring = border[x] != 0;
             if (!ring && !(object_row && x % object_stride == 0)) continue;
-            const std::size_t before = lifted.size();
             consider(x, v, slot, ring);
-            (ring ? out.ring_looked : out.lattice_looked)[k] += 1;
-            (ring ? out.ring_lifted : out.lattice_lifted)[k] += lifted.size() - before;
+            ++(ring ? out.ring_looked : out.lattice_looked)[k];
           }
         } else if (object_row) {
-          const std::size_t before = lifted.size();
           for (int x = (u + object_stride - 1) / object_stride * object_stride; x < end; x += object_stride)
             consider(x, v, slot), ++out.lattice_looked[k];
-          out.lattice_lifted[k] += lifted.size() - before;
         }
       } else if (background_row) {
         for (int x = (u + stride - 1) / stride * stride; x < end; x += stride) consider(x, v, -1);
@@ -454,18 +450,16 @@ std::size_t dropNonFiniteColumns(Eigen::Matrix3Xd* m, std::vector<float>* weight
   return dropped;
 }
 
-// One view's counts of Rows, summed over its bands, and what a lifted point stands for.
+// One view's counts of pixels looked at, summed over its bands, and what a lifted point stands for.
 struct Sampling {
-  std::vector<std::size_t> lattice_looked, lattice_lifted, ring_looked, ring_lifted;
+  std::vector<std::size_t> lattice_looked, ring_looked;
   void add(const Rows& r) {
     const auto sum = [](std::vector<std::size_t>* to, const std::vector<std::size_t>& from) {
       to->resize(from.size(), 0);
       for (std::size_t k = 0; k < from.size(); ++k) (*to)[k] += from[k];
     };
     sum(&lattice_looked, r.lattice_looked);
-    sum(&lattice_lifted, r.lattice_lifted);
     sum(&ring_looked, r.ring_looked);
-    sum(&ring_lifted, r.ring_lifted);
   }
   // The mask pixels a point of slot k outside the ring stands for: the ring and the rest are two
   // strata, every ring pixel looked at (standing for itself), the sampled ones sharing the mask
