@@ -6,9 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <sys/resource.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <map>
 
 #include "tangent/perception/images.hpp"
 
@@ -111,6 +115,69 @@ TEST(LivePerception, AFrameSetBecomesASnapshotOfThePipelinesBoxes) {
   ASSERT_TRUE(s.live.staticConstraints());
   EXPECT_EQ(s.live.staticConstraints()->planes.size(), 1u);
   EXPECT_TRUE(s.live.staticConstraints()->boxes.empty());
+}
+
+// The bundled moving scene through live perception frame by frame, as tangent live --replay
+// feeds it: the sliding box and the standing can each keep one slot, their axes keep their order
+// and direction and their sizes hold from set to set (no flip, no jitter beyond millimetres), and
+// the tracked velocities converge on the truth: 0.3 m/s towards the robot, and rest.
+TEST(LivePerception, ObjectsThroughTheSequenceKeepTheirSlotsAxesAndSizes) {
+  const auto scene = perception::readSceneDescription(std::string(TANGENT_SOURCE_DIR) + "/data/scenes/moving_box").value();
+  ASSERT_EQ(scene.stamps_s.size(), scene.frames.size());
+  auto views = perception::loadViews(scene).value();
+  LiveOptions options;
+  options.tracker.capacity = 4;
+  LivePerception live = LivePerception::create(scene, options).value();
+  constraints::ConstraintSnapshot snap(4), previous(4);
+  const struct {
+    long long id;
+    Eigen::Vector3d velocity_mps;
+  } objects[] = {{1, Eigen::Vector3d(-0.3, 0, 0)}, {3, Eigen::Vector3d::Zero()}};  // box, can
+  std::map<long long, std::size_t> slots;
+  for (std::size_t f = 0; f < scene.frames.size(); ++f) {
+    FrameSet set;
+    set.sequence = static_cast<long long>(f);
+    for (const auto& v : views)
+      if (v.frame == scene.frames[f]) set.cameras.push_back({v, scene.stamps_s[f][v.camera_index], std::nullopt});
+    ASSERT_EQ(set.cameras.size(), scene.cameras.size());
+    const FrameOutcome out = live.process(std::move(set), &snap);
+    ASSERT_EQ(out.kind, FrameOutcome::Kind::kPublished) << f << ": " << out.error;
+    ASSERT_EQ(active(snap), 2) << f;
+    for (const auto& object : objects) {
+      std::size_t slot = snap.boxes.size();
+      for (std::size_t s = 0; s < snap.boxes.size(); ++s)
+        if (snap.boxes[s].active && snap.boxes[s].id == object.id) slot = s;
+      ASSERT_LT(slot, snap.boxes.size()) << "frame " << f << ": object " << object.id;
+      if (!slots.count(object.id)) slots[object.id] = slot;
+      ASSERT_EQ(slot, slots[object.id]) << "frame " << f << ": object " << object.id << " keeps its slot";
+      const constraints::LiveBox& box = snap.boxes[slot];
+      if (f > 0) {
+        const constraints::LiveBox& before = previous.boxes[slot];
+        // no flip (a renamed or reversed axis turns the box by 90 or 180 degrees); the cuboid
+        // holds its orientation within 3 degrees. The can's box may turn about the can's axis:
+        // every turn of a cylinder's box about it fits the cylinder alike, and the fitter's
+        // choice follows the noise (up to 12 degrees here, when the box passes in front of it)
+        const double turned = Eigen::AngleAxisd(before.R_base_box.transpose() * box.R_base_box).angle();
+        EXPECT_LT(turned, object.id == 1 ? 0.05 : 0.3) << "frame " << f << ", object " << object.id << " (rad)";
+        const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+        double up_before = 0, up_now = 0;
+        int axis_before = 0, axis_now = 0;
+        for (int a = 0; a < 3; ++a) {
+          if (std::abs(before.R_base_box.col(a).dot(up)) > up_before) up_before = std::abs(before.R_base_box.col(a).dot(up)), axis_before = a;
+          if (std::abs(box.R_base_box.col(a).dot(up)) > up_now) up_now = std::abs(box.R_base_box.col(a).dot(up)), axis_now = a;
+        }
+        EXPECT_EQ(axis_now, axis_before) << "frame " << f << ", object " << object.id << ": the vertical axis keeps its place";
+        EXPECT_GT(box.R_base_box.col(axis_now).dot(before.R_base_box.col(axis_before)), 0.99) << "and its direction";
+        EXPECT_LT((box.size_m - before.size_m).cwiseAbs().maxCoeff(), 0.005) << "frame " << f << ", object " << object.id;
+        // the box moves 2 cm a frame (0.3 m/s at 15 Hz)
+        EXPECT_LT((box.center_m - before.center_m).norm(), 0.04) << "frame " << f << ", object " << object.id;
+      }
+      if (f >= 4) {
+        EXPECT_LT((box.velocity_mps - object.velocity_mps).norm(), 0.05) << "frame " << f << ", object " << object.id;
+      }
+    }
+    previous = snap;
+  }
 }
 
 TEST(LivePerception, FrozenAndReorderedFramesAreRefusedAndChangeNothing) {
