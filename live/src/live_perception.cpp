@@ -156,6 +156,10 @@ FrameOutcome LivePerception::process(FrameSet frames, constraints::ConstraintSna
     options_.pipeline.detect_plane = false;
   }
   out.tracker = tracker_.update(result->constraints.boxes, oldest, frames.sequence, snapshot);
+  // the next set's boxes keep these orientations where they fit as well (PipelineOptions::orientation_keep)
+  cache_.orientations.clear();
+  for (const auto& box : snapshot->boxes)
+    if (box.active && box.id >= 0) cache_.orientations.emplace_back(static_cast<std::uint32_t>(box.id), box.R_base_box);
   if (!out.tracker.accepted) {
     out.kind = FrameOutcome::Kind::kOutOfOrder;
     return out;

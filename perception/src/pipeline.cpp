@@ -639,7 +639,8 @@ namespace {
 
 // fitObjectBox without the object's margin (the silhouettes are covered before it is added).
 Result<BoxFit> fitPointsBox(const ObjectCloud& cloud, const std::optional<constraints::Plane>& table,
-                            const PipelineOptions& options, bool support_occluded) {
+                            const PipelineOptions& options, bool support_occluded,
+                            const Eigen::Matrix3d* R_hint = nullptr) {
   BoxFit fit;
   fit.id = cloud.id;
   fit.name = cloud.name;
@@ -681,6 +682,20 @@ Result<BoxFit> fitPointsBox(const ObjectCloud& cloud, const std::optional<constr
     return errors;
   }
   OrientedBox b = *box;
+  if (R_hint && R_hint->allFinite()) {
+    // the previous frame's orientation, when a box of the same points in it is within
+    // orientation_keep of the smallest: an object whose boxes fit alike in many orientations (a
+    // can about its axis) keeps one instead of following the noise
+    const Eigen::Matrix3Xd& used = complete ? fit_points : pts;
+    const Eigen::Matrix3Xd local = R_hint->transpose() * used;
+    const Eigen::Vector3d lo = local.rowwise().minCoeff(), hi = local.rowwise().maxCoeff();
+    const Eigen::Vector3d size = (hi - lo).cwiseMax(options.min_thickness_m);
+    if (size.prod() <= (1 + options.orientation_keep) * b.size_m.prod()) {
+      b.R_base_box = *R_hint;
+      b.center_base = *R_hint * ((lo + hi) / 2);
+      b.size_m = size;
+    }
+  }
   // The centroids of the voxels lie inside the hull of their points, not around it: grow the box
   // along its own axes until it holds every inlier point (at most half a voxel diagonal).
   if (cloud.points_base.cols() > 0) {
@@ -699,8 +714,8 @@ Result<BoxFit> fitPointsBox(const ObjectCloud& cloud, const std::optional<constr
 }  // namespace
 
 Result<BoxFit> fitObjectBox(const ObjectCloud& cloud, const std::optional<constraints::Plane>& table,
-                            const PipelineOptions& options, bool support_occluded) {
-  auto fit = fitPointsBox(cloud, table, options, support_occluded);
+                            const PipelineOptions& options, bool support_occluded, const Eigen::Matrix3d* R_hint) {
+  auto fit = fitPointsBox(cloud, table, options, support_occluded, R_hint);
   if (fit) fit->box.size_m.array() += 2 * cloud.margin_m;
   return fit;
 }
@@ -750,6 +765,7 @@ Diagnostics checkPipelineOptions(const PipelineOptions& o) {
   if (!std::isfinite(o.table_band_m)) bad("table_band_m", "must be a finite number, not " + num(o.table_band_m));
   atLeast("cluster_cell_m", o.cluster_cell_m, 0, false);
   share("cluster_min_share", o.cluster_min_share);
+  atLeast("orientation_keep", o.orientation_keep, 0, false);
   share("min_depth_share", o.min_depth_share);
   count("hull_mask_px", o.hull_mask_px, 0);
   atLeast("hull_step_m", o.hull_step_m, 0, true);
@@ -991,7 +1007,11 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
         if (lowest > options.support_gap_m)
           occluded = freeSpaceBelow(cloud, *result.table, scene, views) < options.free_space_fraction;
       }
-      auto points_fit = fitPointsBox(cloud, result.table, options, occluded);
+      const Eigen::Matrix3d* hint = nullptr;
+      if (cache)
+        for (const auto& [id, R] : cache->orientations)
+          if (id == cloud.id) hint = &R;
+      auto points_fit = fitPointsBox(cloud, result.table, options, occluded, hint);
       if (!points_fit) {
         fits[i] = points_fit;
         return;

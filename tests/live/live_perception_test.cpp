@@ -153,12 +153,12 @@ TEST(LivePerception, ObjectsThroughTheSequenceKeepTheirSlotsAxesAndSizes) {
       const constraints::LiveBox& box = snap.boxes[slot];
       if (f > 0) {
         const constraints::LiveBox& before = previous.boxes[slot];
-        // no flip (a renamed or reversed axis turns the box by 90 or 180 degrees); the cuboid
-        // holds its orientation within 3 degrees. The can's box may turn about the can's axis:
-        // every turn of a cylinder's box about it fits the cylinder alike, and the fitter's
-        // choice follows the noise (up to 12 degrees here, when the box passes in front of it)
+        // no flip (a renamed or reversed axis turns the box by 90 or 180 degrees), and no
+        // jitter: within 3 degrees. Every turn of the can's box about its axis fits the can
+        // alike; without the previous orientation as a hint (PipelineOptions::orientation_keep)
+        // it followed the noise, 12 degrees when the box passed in front of it
         const double turned = Eigen::AngleAxisd(before.R_base_box.transpose() * box.R_base_box).angle();
-        EXPECT_LT(turned, object.id == 1 ? 0.05 : 0.3) << "frame " << f << ", object " << object.id << " (rad)";
+        EXPECT_LT(turned, 0.05) << "frame " << f << ", object " << object.id << " (rad)";
         const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
         double up_before = 0, up_now = 0;
         int axis_before = 0, axis_now = 0;

@@ -36,6 +36,7 @@ TEST(Pipeline, BadOptionsAreRefusedByName) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const std::vector<std::pair<const char*, double PipelineOptions::*>> reals = {
       {"depth_min_m", &PipelineOptions::depth_min_m},
+      {"orientation_keep", &PipelineOptions::orientation_keep},
       {"depth_max_m", &PipelineOptions::depth_max_m},
       {"discontinuity_abs_m", &PipelineOptions::discontinuity_abs_m},
       {"discontinuity_rel", &PipelineOptions::discontinuity_rel},
@@ -296,6 +297,51 @@ TEST(Pipeline, ObjectStrideLiftsEveryNthPixelAndKeepsTheShares) {
   }
   ASSERT_EQ(a.fits.size(), b.fits.size());
   for (std::size_t i = 0; i < a.fits.size(); ++i) EXPECT_EQ(a.fits[i].source.method, b.fits[i].source.method) << a.fits[i].name;
+}
+
+// A previous orientation (PipelineCache::orientations) is kept when the box of the points in it
+// is within orientation_keep of the smallest: a vertical cylinder's box keeps any yaw it is
+// given; a cuboid's does not take one 30 degrees off (its box would be far larger). Either way
+// the box holds every point.
+TEST(Pipeline, ABoxKeepsTheHintedOrientationWhereItFitsAsWell) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> angle(0, 2 * M_PI), height(0.0, 0.12), unit(0, 1);
+  ObjectCloud can, cuboid;
+  can.id = 1, cuboid.id = 2;
+  can.points_base.resize(3, 4000);
+  cuboid.points_base.resize(3, 4000);
+  for (Eigen::Index i = 0; i < 4000; ++i) {
+    const double a = angle(rng);
+    can.points_base.col(i) = Eigen::Vector3d(0.5 + 0.035 * std::cos(a), 0.1 + 0.035 * std::sin(a), height(rng));
+    cuboid.points_base.col(i) = Eigen::Vector3d(0.3 + 0.1 * (unit(rng) - 0.5), -0.1 + 0.04 * (unit(rng) - 0.5), height(rng));
+  }
+  can.views = cuboid.views = {0, 1};
+  PipelineOptions o;
+  o.support_completion = false;
+  const auto yawed = [](double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); };
+  const auto holds = [](const OrientedBox& b, const Eigen::Matrix3Xd& p) {
+    for (Eigen::Index i = 0; i < p.cols(); ++i)
+      if (!b.contains(p.col(i), 1e-9)) return false;
+    return true;
+  };
+  const BoxFit free_can = fitObjectBox(can, std::nullopt, o).value();
+  for (const double yaw : {0.1, 0.4, 0.7}) {
+    const Eigen::Matrix3d hint = yawed(yaw);
+    const BoxFit kept = fitObjectBox(can, std::nullopt, o, false, &hint).value();
+    EXPECT_TRUE(kept.box.R_base_box.isApprox(hint, 1e-12)) << yaw;
+    EXPECT_LE(kept.box.volume(), (1 + o.orientation_keep) * free_can.box.volume() * 1.001) << yaw;
+    EXPECT_TRUE(holds(kept.box, can.points_base)) << yaw;
+  }
+  const BoxFit free_cuboid = fitObjectBox(cuboid, std::nullopt, o).value();
+  const Eigen::Matrix3d off = yawed(0.52) * free_cuboid.box.R_base_box;
+  const BoxFit refused = fitObjectBox(cuboid, std::nullopt, o, false, &off).value();
+  EXPECT_FALSE(refused.box.R_base_box.isApprox(off, 1e-6));
+  EXPECT_NEAR(refused.box.volume(), free_cuboid.box.volume(), 1e-12);
+  EXPECT_TRUE(holds(refused.box, cuboid.points_base));
+  // and off: the smallest box, whatever the hint
+  o.orientation_keep = 0;
+  const Eigen::Matrix3d hint = yawed(0.4);
+  EXPECT_LE(fitObjectBox(can, std::nullopt, o, false, &hint).value().box.volume(), free_can.box.volume() * (1 + 1e-9));
 }
 
 TEST(Pipeline, ErosionRejectsPixelsNearMaskEdges) {

@@ -88,6 +88,13 @@ struct PipelineOptions {
   int background_stride_px = 3;        // lift every n-th background pixel for the plane fit
   // boxes
   BoxMethod box_method = BoxMethod::kMinVolume;
+  // with a previous orientation for an object (PipelineCache::orientations), its box keeps it when
+  // the box of its points in that orientation is at most this much larger than the smallest (a
+  // share): many orientations fit a can alike and the smallest follows the noise, 12 degrees on
+  // the bundled moving scene when a box passing in front hid part of the can (its box in the old
+  // orientation was then 5-6 % larger). At 10 % a cuboid's box lags at most about 2 degrees
+  // behind a turn before it follows; either way it holds every point.
+  double orientation_keep = 0.1;
   double min_thickness_m = 0.01;
   // support completion: an object whose lowest point is within this of the table is extended
   // down to the table (its bottom is never seen); so is one seen higher up when no view saw free
@@ -205,6 +212,9 @@ std::shared_ptr<const RayTable> makeRayTable(const calib::CameraModel& model);
 struct PipelineCache {
   // by camera index; null (or a table that does not match the camera): lifted through the model
   std::vector<std::shared_ptr<const RayTable>> rays;
+  // by object id, the orientation its box had in the previous frame set (live mode's tracker);
+  // see PipelineOptions::orientation_keep
+  std::vector<std::pair<std::uint32_t, Eigen::Matrix3d>> orientations;
 };
 // Ray tables for the scene's distorted cameras (a pinhole's closed form is as fast as a table).
 PipelineCache makePipelineCache(const SceneDescription& scene);
@@ -236,9 +246,11 @@ double freeSpaceBelow(const ObjectCloud& cloud, const constraints::Plane& table,
 
 // The box of one cleaned cloud: fitted to the centroids, then grown along its own axes until it
 // holds every inlier point; support completion against `table` when it applies (gap within
-// support_gap_m, or `support_occluded`); the object's margin added last.
+// support_gap_m, or `support_occluded`); the object's margin added last. With `R_hint`, the box
+// keeps that orientation where it fits as well (PipelineOptions::orientation_keep).
 Result<BoxFit> fitObjectBox(const ObjectCloud& cloud, const std::optional<constraints::Plane>& table,
-                            const PipelineOptions& options, bool support_occluded = false);
+                            const PipelineOptions& options, bool support_occluded = false,
+                            const Eigen::Matrix3d* R_hint = nullptr);
 
 // Progress of the loading stage: (done, total, what).
 using Progress = std::function<void(std::size_t, std::size_t, const std::string&)>;
