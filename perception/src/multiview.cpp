@@ -205,39 +205,20 @@ double boxDistance2(const Eigen::Vector3d& local, const Eigen::Vector3d& h) {
 }
 
 
-// The bounding rectangle and pixel count of one id in a mask. Rows are skipped by a word-wise
-// search for the id (std::find), which is what dominates on a 1280x720 mask with a small object.
+// The bounding rectangle and pixel count of one id in a mask.
 struct MaskBounds {
   int u0 = 0, v0 = 0, u1 = -1, v1 = -1;
   std::size_t pixels = 0;
   bool touches_border = false;
 };
 
-MaskBounds maskBounds(const InstanceMask& m, std::uint32_t id) {
-  MaskBounds b;
-  b.u0 = m.width;
-  b.v0 = m.height;
-  const std::size_t w = static_cast<std::size_t>(m.width);
-  for (int v = 0; v < m.height; ++v) {
-    const std::uint32_t* row = m.ids.data() + static_cast<std::size_t>(v) * w;
-    const std::uint32_t* first = std::find(row, row + w, id);
-    if (first == row + w) continue;
-    const std::uint32_t* last = row + w - 1;
-    while (*last != id) --last;
-    b.u0 = std::min(b.u0, static_cast<int>(first - row));
-    b.u1 = std::max(b.u1, static_cast<int>(last - row));
-    b.v0 = std::min(b.v0, v);
-    b.v1 = v;
-    b.pixels += static_cast<std::size_t>(std::count(first, last + 1, id));
-  }
-  if (b.pixels == 0) return b;
-  b.touches_border = b.u0 == 0 || b.v0 == 0 || b.u1 == m.width - 1 || b.v1 == m.height - 1;
-  return b;
-}
-
-// maskBounds from a maskRegions table of the mask (the same rectangle and count)
+// The id's rectangle from a maskRegions table of the mask; without one, the mask is scanned
 MaskBounds boundsOf(const InstanceMask& m, std::uint32_t id, const std::vector<MaskRegion>* regions) {
-  if (!regions) return maskBounds(m, id);
+  std::vector<MaskRegion> scanned;
+  if (!regions) {
+    scanned = maskRegions(m);
+    regions = &scanned;
+  }
   MaskBounds b;
   b.u0 = m.width;
   b.v0 = m.height;
@@ -321,11 +302,8 @@ std::vector<MaskRegion> regionsWithDepths(const View& view, const PipelineOption
   if (static_cast<double>(lo) < options.depth_min_m) lo = std::nextafter(lo, std::numeric_limits<float>::infinity());
   if (static_cast<double>(hi) > options.depth_max_m) hi = std::nextafter(hi, -std::numeric_limits<float>::infinity());
   const bool sized = view.depth.depth_m.size() == view.mask.ids.size() && view.depth.width == view.mask.width;
-  if (!sized) {
-    std::vector<MaskRegion> out = scanMask(view.mask, nullptr, 0, 0);
-    return out;  // no depth to count (a view the pipeline refuses)
-  }
-  return scanMask(view.mask, view.depth.depth_m.data(), lo, hi);
+  // a depth image of another size (a view the pipeline refuses): no depth to count
+  return scanMask(view.mask, sized ? view.depth.depth_m.data() : nullptr, lo, hi);
 }
 
 namespace internal {
