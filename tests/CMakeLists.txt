@@ -258,9 +258,18 @@ if(TANGENT_BUILD_TESTS)
   set_tests_properties(cli.live_serve PROPERTIES PASS_REGULAR_EXPRESSION
     "^[0-9]+ replies, 0 timeouts; status [^\n]*ok=[0-9]+[^\n]*round trip p50 [0-9]+ us.*robot link: [0-9]+ requests answered, 0 malformed.*true clearance \\(ground_truth.yaml\\): worst -?[0-9.]+ m")
   # the reference sender's own tests (its PNG decoder, the message layout, the command line)
-  add_test(NAME python.tangent_send COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME python.tangent_send COMMAND /usr/bin/python3 -B -m unittest test_tangent_send test_tangent_robot
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python.tangent_send PROPERTIES TIMEOUT 300)
+  # the Python module (python/README.md): its bindings and stubs, and the examples end to end
+  if(TANGENT_PYTHON_BUILT)
+    set(python_env TANGENT_PYTHONPATH=${PROJECT_BINARY_DIR}/python TANGENT_BIN=$<TARGET_FILE:tangent> PYTHONDONTWRITEBYTECODE=1)
+    add_test(NAME python.bindings COMMAND ${TANGENT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+      test_bindings.py test_stubs.py WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    add_test(NAME python.examples COMMAND ${TANGENT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+      test_examples.py test_lerobot_safety_step.py test_openpi_droid_loop.py WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.bindings python.examples PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 600 LABELS python)
+  endif()
   # a static scene has no capture times: refused with a line that says so
   add_test(NAME cli.live_needs_timestamps COMMAND sh -c
     "'${TANGENT_BIN}' live --replay '${PROJECT_SOURCE_DIR}/data/scenes/tabletop_small' --robot '${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml' --q0 0,0,0,-1.5,0,1.5,0 --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_hold.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/never_live.csv' 2>&1; test $? -eq 1 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/never_live.csv'")
@@ -288,6 +297,8 @@ if(TANGENT_BUILD_TESTS)
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+    -DPYTHON_EXECUTABLE=$<$<BOOL:${TANGENT_PYTHON_BUILT}>:${TANGENT_PYTHON_EXECUTABLE}>
+    -DPYTHON_INSTALL_DIR=${TANGENT_PYTHON_INSTALL_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 900 LABELS install)
 endif()

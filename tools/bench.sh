@@ -5,6 +5,7 @@
 # repetitions with median and max, the figures quoted in notes.
 # scene_benchmark compares against Open3D 0.16 (Debian libopen3d-dev); it is installed here when
 # missing and we run as root (CI), else scene_benchmark is built without the comparison.
+# python_benchmark: a filter step through the Python module beside the C++ step (python/README.md).
 # live_benchmark: live mode's frame set -> snapshot (stages) beside the offline pipeline, filter
 # steps with snapshot swaps, snapshot -> visible in the filter, and the robot link's round trip.
 # slow_input_benchmark times every pipeline stage on the inputs that once made it slow (a mask
@@ -35,8 +36,8 @@ fi
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DTANGENT_BUILD_BENCHMARKS=ON -DTANGENT_BUILD_TESTS=OFF
 cmake --build "$build_dir" -j "$jobs" --target kinematics_benchmark filter_benchmark scene_benchmark \
-  slow_input_benchmark live_benchmark
-for b in kinematics_benchmark filter_benchmark scene_benchmark live_benchmark; do
+  slow_input_benchmark live_benchmark python_benchmark
+for b in kinematics_benchmark filter_benchmark scene_benchmark live_benchmark python_benchmark; do
   "$build_dir/tests/benchmarks/$b" "${args[@]}" "$@"
 done
 "$build_dir/tests/benchmarks/slow_input_benchmark" "${slow_args[@]}" "$@"

@@ -23,6 +23,7 @@ done
 
 packages=(
   build-essential cmake pkg-config git ca-certificates ccache python3 python3-numpy
+  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-websockets python3-msgpack
   libeigen3-dev libyaml-cpp-dev libcli11-dev
   libopencv-dev libpng-dev libpcl-dev libassimp-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   liborocos-kdl-dev

@@ -61,3 +61,17 @@ add_executable(live_benchmark live_benchmark.cpp)
 target_link_libraries(live_benchmark PRIVATE tangent::live benchmark::benchmark tangent_warnings)
 target_compile_definitions(live_benchmark PRIVATE TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(live_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+# the Python module's cost per filter step beside the C++ step, in one process (an embedded
+# interpreter imports the module built into ${CMAKE_BINARY_DIR}/python)
+if(TANGENT_PYTHON_BUILT)
+  set(Python3_EXECUTABLE ${TANGENT_PYTHON_EXECUTABLE})
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python3 COMPONENTS Interpreter Development.Embed REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)  # its imported targets are per folder
+  add_executable(python_benchmark python_benchmark.cpp)
+  target_link_libraries(python_benchmark PRIVATE tangent_cli pybind11::embed benchmark::benchmark tangent_warnings)
+  target_compile_definitions(python_benchmark PRIVATE TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TANGENT_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
+  add_dependencies(python_benchmark tangent_python)
+endif()

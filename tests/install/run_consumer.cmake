@@ -44,3 +44,27 @@ build_and_run(robot_process EXPECT "steps: 2000"
                  -DCMAKE_DISABLE_FIND_PACKAGE_PCL=TRUE -DCMAKE_DISABLE_FIND_PACKAGE_assimp=TRUE
   RUN_ARGS ${SOURCE_DIR}/data/robots/fr3/fr3.yaml ${SOURCE_DIR}/data/samples/constraints.yaml
            ${SOURCE_DIR}/data/filters/pick_fr3.yaml)
+
+# the Python module, when it was built: installed beside the libraries, importable from the
+# prefix's dist-packages, and passing the bindings' tests from there (not from the build tree)
+if(PYTHON_EXECUTABLE)
+  set(site ${WORK_DIR}/prefix/${PYTHON_INSTALL_DIR})
+  if(NOT EXISTS ${site}/tangent/__init__.py OR NOT EXISTS ${site}/tangent/__init__.pyi)
+    message(FATAL_ERROR "the Python package was not installed into ${site}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site} ${PYTHON_EXECUTABLE} -c
+    "import tangent; assert tangent.__file__.startswith('${site}'), tangent.__file__; print('import tangent', tangent.__version__, 'from', tangent.__file__)"
+    WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "${out}")
+  if(rc)
+    message(FATAL_ERROR "the installed module does not import (${rc}): ${out}${err}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env TANGENT_PYTHONPATH=${site} PYTHONDONTWRITEBYTECODE=1
+    TANGENT_BIN=${WORK_DIR}/prefix/bin/tangent
+    ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider test_bindings.py test_stubs.py
+    WORKING_DIRECTORY ${SOURCE_DIR}/tests/python RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "installed module: ${out}")
+  if(rc)
+    message(FATAL_ERROR "the installed module fails its tests (${rc}): ${out}${err}")
+  endif()
+endif()

@@ -90,26 +90,32 @@ Result<ActionTable> readActions(const std::string& path, int dof) {
 
 Result<FilterSetup> setupFilter(const std::string& robot_path, const std::string& config_path, const ConstraintSet& scene,
                                 double rate_hz, int live_boxes) {
-  auto fail = [](const std::string& why) { return Result<FilterSetup>(Diagnostics{{"", 0, 0, "", why}}); };
   auto robot = loadRobot(robot_path, {}, "");
   if (!robot) return robot.errors();
-  const RobotModel& model = robot->model;
-  if (!robot->spheres) return fail(robot_path + ": the robot config names no sphere cover (spheres:)");
+  if (!robot->spheres)
+    return Diagnostics{{"", 0, 0, "", robot_path + ": the robot config names no sphere cover (spheres:)"}};
+  std::optional<std::vector<std::string>> scene_links;
+  // the robot config's scene_links (constraints/README.md#robot-config) unless the filter config gives them
+  if (auto config = readRobotConfig(robot_path); config.ok()) scene_links = config->scene_links;
+  return setupFilter(std::move(robot).value(), scene_links, config_path, scene, rate_hz, live_boxes);
+}
+
+Result<FilterSetup> setupFilter(LoadedRobot robot, const std::optional<std::vector<std::string>>& scene_links,
+                                const std::string& config_path, const ConstraintSet& scene, double rate_hz,
+                                int live_boxes) {
+  const RobotModel& model = robot.model;
+  if (!robot.spheres) return Diagnostics{{"", 0, 0, "", "the robot has no sphere cover"}};
   FilterFile file;
   if (!config_path.empty()) {
     auto f = readFilterFile(config_path);
     if (!f) return f.errors();
     file = std::move(f).value();
   }
-  if (file.rows.scene_links.empty()) {
-    // the robot config's scene_links (constraints/README.md#robot-config) unless the filter config gives them
-    auto config = readRobotConfig(robot_path);
-    if (config.ok() && config->scene_links) file.rows.scene_links = *config->scene_links;
-  }
-  auto row_options = rowOptions(file, model, *robot->spheres);  // reads self_collision.srdf
+  if (file.rows.scene_links.empty() && scene_links) file.rows.scene_links = *scene_links;
+  auto row_options = rowOptions(file, model, *robot.spheres);  // reads self_collision.srdf
   if (!row_options) return row_options.errors();
   row_options->live_boxes = live_boxes;
-  auto rows = RowSet::build(model, *robot->spheres, scene, *row_options);
+  auto rows = RowSet::build(model, *robot.spheres, scene, *row_options);
   if (!rows) return rows.errors();
   auto created = AtacomFilter::create(std::move(rows).value(), makeConfig(file, model, rate_hz));
   if (!created) {
@@ -120,7 +126,7 @@ Result<FilterSetup> setupFilter(const std::string& robot_path, const std::string
     return lines;
   }
   FilterSetup setup;
-  setup.robot = std::move(robot).value();
+  setup.robot = std::move(robot);
   setup.filter = std::make_unique<AtacomFilter>(std::move(created).value());
   return setup;
 }

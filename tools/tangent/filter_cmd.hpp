@@ -1,6 +1,7 @@
 #pragma once
 // `tangent filter replay`: run the filter over a recorded or scripted action sequence.
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -49,6 +50,11 @@ struct FilterSetup {
 // Errors: one line per problem, each naming its file (or the filter config) and key.
 Result<FilterSetup> setupFilter(const std::string& robot, const std::string& config, const constraints::ConstraintSet& scene,
                                 double rate_hz, int live_boxes = 0);
+// The same for a robot already loaded (the Python module builds one from its own objects):
+// `scene_links` are the robot config's (used unless the filter config gives its own).
+Result<FilterSetup> setupFilter(LoadedRobot robot, const std::optional<std::vector<std::string>>& scene_links,
+                                const std::string& config, const constraints::ConstraintSet& scene, double rate_hz,
+                                int live_boxes = 0);
 
 class ActionFeed;
 // --q0 (checked against the model) and the actions CSV as a feed for `filter`: what both
