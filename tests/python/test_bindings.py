@@ -551,3 +551,44 @@ def test_hand_eye_recovers_the_camera_mount():
         tangent.solve_hand_eye(grippers, boards[:5])
     with pytest.raises(ValueError, match="method"):
         tangent.solve_hand_eye(grippers, boards, method="magic")
+
+
+def test_every_remaining_property_reads_what_the_files_say(fr3_filter, fr3):
+    # Filter: G from the URDF limits (velocity_scale 1), the preset's deceleration and staleness
+    np.testing.assert_allclose(fr3_filter.v_max, fr3.velocity_limits)
+    np.testing.assert_allclose(fr3_filter.a_max, np.full(7, 10.0))
+    assert fr3_filter.stale_after_s == 0.1
+    q = np.array(FR3_Q0)
+    dq, s = fr3_filter.step(q, np.full(7, 0.2))
+    assert fr3_filter.unscaled_velocity.shape == (7,)
+    if s.scale < 1:
+        assert np.linalg.norm(dq) < np.linalg.norm(fr3_filter.unscaled_velocity)
+    assert fr3_filter.robot.name == "fr3" and fr3_filter.robot.spheres.sphere_count == fr3.spheres.sphere_count
+    assert "Filter fr3" in repr(fr3_filter)
+    # RobotModel
+    assert fr3.urdf_path.endswith("fr3.urdf") and fr3.base_link == fr3.link_names[0]
+    assert fr3.tip_link in fr3.link_names and isinstance(fr3.warnings, list)
+    # a cover's source and stats from its file
+    assert fr3.spheres.source_urdf and fr3.spheres.tolerance_m > 0 and fr3.spheres.robot == "fr3"
+    assert {st["link"] for st in fr3.spheres.stats} <= {l.link for l in fr3.spheres.links}
+    # a perceived box carries how it was made
+    result = tangent.run_scene(data("scenes", "tabletop_small"))
+    box = next(b for b in result.constraints.boxes if b.name == "box")
+    assert box.points > 100 and box.views == 2 and box.source.method in ("points", "points+silhouette", "hull")
+    assert box.source.views == ["left", "right"] and 0 < box.source.consistent_depth_share <= box.source.valid_depth_share <= 1
+    assert box.source.conservative is False and np.all(box.velocity_mps == 0) and np.all(box.angular_velocity_radps == 0)
+    cs = result.constraints
+    assert cs.source_scene.endswith("tabletop_small") and cs.frame == "base" and cs.created == ""
+    assert result.camera_names == ["left", "right"] and all(isinstance(w, str) for w in result.warnings)
+    assert set(result.times_ms) == {"lift", "consistency", "fuse", "clean", "plane", "boxes", "hull", "silhouette"}
+    # options as `tangent scene` defaults them
+    o = tangent.PipelineOptions()
+    assert (o.erode_px, o.object_stride_px, o.voxel_m, o.threads) == (1, 1, 0.004, 0) and o.check() == []
+    assert o.table is None and o.workspace is None and o.clearance_m == 0.02
+    o.table = tangent.Plane("table", [0, 0, 1], 0.0)
+    known = tangent.run_scene(data("scenes", "tabletop_small"), options=o)
+    assert known.table.offset_m == 0.0 and known.table_inliers == 0
+    obj = tangent.SceneObject(3, "can", tangent.ObjectRole.target, 0.01)
+    assert (obj.id, obj.name, obj.role, obj.margin_m) == (3, "can", tangent.ObjectRole.target, 0.01)
+    with pytest.raises(ValueError, match="id"):
+        tangent.SceneObject(0, "background")
