@@ -74,7 +74,7 @@ if(TANGENT_BUILD_TESTS)
   include(tools/render.cmake)
 
   tangent_add_test(tools_tests
-    SOURCES tools/validate_test.cpp
+    SOURCES tools/validate_test.cpp tools/view_test.cpp
     LIBS tangent_cli)
 
   # the suite's own rules: a test file per source file, no unseeded randomness
@@ -291,6 +291,22 @@ if(TANGENT_BUILD_TESTS)
   add_test(NAME cli.replay_rate_nan COMMAND sh -c
     "'${TANGENT_BIN}' filter replay ${FR3_REPLAY_SH} --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv' -o '${CMAKE_CURRENT_BINARY_DIR}/nan_rate.csv' --rate nan 2>&1; test $? -ne 0 && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/nan_rate.csv'")
   set_tests_properties(cli.replay_rate_nan PROPERTIES PASS_REGULAR_EXPRESSION "not a finite number")
+
+  # the pages of `tangent view` in a real browser (Debian's chromium through puppeteer-core): the
+  # bundled scene, the FR3's sphere cover and the FR3 replay, against tests/view/references
+  find_program(TANGENT_NODE NAMES node nodejs)
+  find_program(TANGENT_CHROMIUM NAMES chromium chromium-browser)
+  set(view_dir ${CMAKE_CURRENT_BINARY_DIR}/view)
+  add_test(NAME view.browser COMMAND sh -c "set -e; mkdir -p '${view_dir}'; \
+    '${TANGENT_BIN}' view scene '${PROJECT_SOURCE_DIR}/data/scenes/tabletop_3cam' -o '${view_dir}/scene.html'; \
+    '${TANGENT_BIN}' view robot '${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml' --q 0,-0.785,0,-2.356,0,1.571,0.785 -o '${view_dir}/robot.html'; \
+    '${TANGENT_BIN}' filter replay ${FR3_REPLAY_SH} --actions '${PROJECT_SOURCE_DIR}/data/replay/fr3_into_table.csv' -o '${view_dir}/fr3.csv' > /dev/null; \
+    '${TANGENT_BIN}' view replay '${view_dir}/fr3.csv' --robot '${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml' \
+      --constraints '${PROJECT_SOURCE_DIR}/data/replay/fr3_tabletop.yaml' --config '${PROJECT_SOURCE_DIR}/data/filters/pick_fr3.yaml' -o '${view_dir}/replay.html'; \
+    '${TANGENT_NODE}' '${CMAKE_CURRENT_SOURCE_DIR}/view/browser_test.mjs' --npm '${TANGENT_NPM_DIR}' --chromium '${TANGENT_CHROMIUM}' \
+      --pages '${view_dir}' --references '${CMAKE_CURRENT_SOURCE_DIR}/view/references' --out '${view_dir}/shots' \
+      --expect-objects apple,cereal_box,tea_box,can,book,mug,bottle")
+  set_tests_properties(view.browser PROPERTIES TIMEOUT 300 LABELS view PASS_REGULAR_EXPRESSION "all checks passed")
 
   # the installed package builds a consumer with find_package(tangent)
   add_test(NAME install.consumer COMMAND ${CMAKE_COMMAND}

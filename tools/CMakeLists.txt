@@ -2,6 +2,8 @@ find_package(CLI11 REQUIRED)
 
 # the synthetic renderer behind `tangent render` and the accuracy tests (not installed)
 add_subdirectory(render)
+# the 3D HTML pages behind `tangent view` and `tangent scene --html` (three.js from npm)
+add_subdirectory(view)
 
 # The command implementations, linked by the binary and by the CLI tests. An OBJECT library, so
 # that command files which only register themselves (cli_common.hpp) are never dropped by the
@@ -12,7 +14,7 @@ add_library(tangent_cli OBJECT ${TANGENT_CLI_SOURCES})
 target_include_directories(tangent_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tangent)
 target_link_libraries(tangent_cli PUBLIC tangent_perception tangent_constraints tangent_robot_tools tangent_calib CLI11::CLI11
   PRIVATE assimp::assimp tangent_warnings)
-target_link_libraries(tangent_cli PUBLIC tangent_render tangent_live)
+target_link_libraries(tangent_cli PUBLIC tangent_render tangent_live tangent_view)
 
 add_executable(tangent tangent/main.cpp)
 target_link_libraries(tangent PRIVATE tangent_cli CLI11::CLI11 tangent_warnings)

@@ -31,6 +31,13 @@ packages=(
   clang libclang-rt-14-dev
 )
 
+# tangent view's pages and their browser tests: three.js and puppeteer-core from npm, Debian's
+# chromium. node and npm may come from elsewhere (NodeSource ships npm inside its nodejs, and
+# Debian's npm would conflict with it): Debian's packages only where the commands are missing.
+packages+=(chromium fonts-dejavu-core)
+command -v node > /dev/null || packages+=(nodejs)
+command -v npm > /dev/null || packages+=(npm)
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -14,12 +14,13 @@
 #include "tangent/perception/pipeline.hpp"
 #include "tangent/perception/report.hpp"
 #include "tangent/perception/scene_description.hpp"
+#include "view.hpp"
 
 namespace tangent::tools {
 namespace {
 
 struct SceneArgs {
-  std::string scene_path, out_path, report_dir, bop_images, box_method = "min-volume", workspace, table;
+  std::string scene_path, out_path, report_dir, html_path, bop_images, box_method = "min-volume", workspace, table;
   bool no_completion = false, no_consistency = false, no_silhouettes = false, quiet = false;
   perception::PipelineOptions options;
 };
@@ -158,6 +159,12 @@ void runScene(SceneArgs& a) {
         t.clean_ms, t.boxes_ms, t.hull_ms, t.silhouette_ms);
     std::cout << "wrote " << a.out_path << '\n';
   }
+  if (!a.html_path.empty()) {
+    auto html = view::scenePage(*scene, *result);
+    if (!html) fail(html.errors().front().str());
+    if (auto e = view::savePage(*html, a.html_path); !e.empty()) fail(e.front().str());
+    if (!a.quiet) std::cout << "wrote " << a.html_path << '\n';
+  }
   if (!a.report_dir.empty()) {
     auto files = perception::writeReport(a.report_dir, *scene, *views, *result);
     if (!files) fail(files.errors().front().str());
@@ -176,6 +183,7 @@ void addSceneCommand(CLI::App& app) {
       "SCENE is a scene folder (scene.yaml) or a BOP scene folder.");
   cmd->add_option("SCENE", args->scene_path, "scene folder, its scene.yaml, or a BOP scene folder")->required();
   cmd->add_option("-o,--output", args->out_path, "constraint set to write (YAML)")->required();
+  cmd->add_option("--html", args->html_path, "also write a 3D page of the clouds, boxes, table and cameras (tangent view)");
   cmd->add_option("--report", args->report_dir, "also write overlays (PNG), scene.ply and summary.txt here");
   cmd->add_option("--bop-images", args->bop_images, "BOP: comma-separated image ids to fuse");
   cmd->add_option("--box-method", args->box_method, "min-volume | gravity (rotation about the table normal only) | pca")
