@@ -514,13 +514,17 @@ Result<std::string> replayPage(const std::string& csv_path, const RobotModel& mo
         for (int b = 0; b < 4; ++b) poses.push_back(static_cast<float>(T.matrix()(a, b)));
     }
   }
+  // the rows that touch at some step, the closest first; at least the 6 closest (the air hockey
+  // rows keep well off their bounds and touch at none: their margins are what one looks at)
   std::vector<int> plotted;
   for (int i = 0; i < m; ++i)
-    if (row_max[static_cast<std::size_t>(i)] > -tau) plotted.push_back(i);
+    if (row_max[static_cast<std::size_t>(i)] > kOffRow / 2) plotted.push_back(i);  // live slots never set are off
   std::stable_sort(plotted.begin(), plotted.end(), [&](int a, int b) {
     return row_max[static_cast<std::size_t>(a)] > row_max[static_cast<std::size_t>(b)];
   });
-  if (plotted.size() > 48) plotted.resize(48);  // the closest rows; the page lists how many touched
+  std::size_t keep = 0;
+  while (keep < plotted.size() && row_max[static_cast<std::size_t>(plotted[keep])] > -tau) ++keep;
+  plotted.resize(std::min(plotted.size(), std::min<std::size_t>(48, std::max<std::size_t>(keep, 6))));
 
   Json j;
   std::vector<std::string> warnings;

@@ -410,7 +410,7 @@ function replayView() {
   slider.max = String(frames - 1);
   const timeLabel = document.getElementById('time');
   const playButton = document.getElementById('play');
-  panel.legend.innerHTML = `<div>${r.steps} steps${r.stride > 1 ? `, every ${r.stride}th shown` : ''}; ${r.rows_touched} of ${r.rows_total} rows touch (k &gt; −τ, τ = ${r.tau}) at some step${r.rows.length < r.rows_touched ? `, the ${r.rows.length} closest plotted` : ''}</div>` +
+  panel.legend.innerHTML = `<div>${r.steps} steps${r.stride > 1 ? `, every ${r.stride}th shown` : ''}; ${r.rows_touched} of ${r.rows_total} rows touch (k &gt; −τ, τ = ${r.tau}) at some step, the ${r.rows.length} closest plotted</div>` +
     '<h2>status</h2>' + Object.entries(STATUS_COLOR).map(([s, c]) => `<span class="swatch" style="background:${c}"></span>${s} `).join('') +
     warningsHtml(data.warnings);
   const touchingAt = (f) => r.rows.map((row, i) => ({ row, k: ks[i][f] })).filter((x) => x.k > -r.tau).sort((x, y) => y.k - x.k);
@@ -533,7 +533,7 @@ function replayView() {
     lo = -0.05;
     hi = 0.005;
     for (const k of ks) for (let f = 0; f < frames; ++f) hi = Math.max(hi, k[f]);
-    frameAxes(panels[1], lo * 1000, hi * 1000, `k of the ${ks.length} touching rows (0: on the boundary; joint limits in mrad)`, 'mm');
+    frameAxes(panels[1], lo * 1000, hi * 1000, `k of the ${r.rows_touched ? 'touching' : 'closest'} rows (0: on the boundary; joint limits in mrad)`, 'mm');
     const clip = (v) => Math.max(lo, Math.min(hi, v));
     const y = series(panels[1], (j, f) => clip(ks[j][f]), ks.length, lo, hi, { color: (j) => colors[j % colors.length] });
     ctx.strokeStyle = '#c0392b';
