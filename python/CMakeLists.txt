@@ -21,8 +21,10 @@ endif()
 set(TANGENT_PYTHON_BUILT ON PARENT_SCOPE)
 set(TANGENT_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)
 
-# the bindings are split so that the two cores compile them side by side
-pybind11_add_module(tangent_python MODULE
+# the bindings are split so that the two cores compile them side by side. NO_EXTRAS: no link-time
+# optimisation in Release (pybind11's default), which linked the module serially for minutes in
+# the benchmark build for a binding layer that only forwards to the libraries
+pybind11_add_module(tangent_python MODULE NO_EXTRAS
   src/module.cpp src/robot.cpp src/constraint_set.cpp src/filter.cpp src/perception.cpp)
 set_target_properties(tangent_python PROPERTIES
   OUTPUT_NAME _tangent
