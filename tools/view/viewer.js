@@ -200,10 +200,12 @@ function addRobot(robot, poseOf) {
     group.matrix.copy(poseOf(i));
     group.userData = { link, spheres: [] };
     const positions = f32(link.positions);
+    const indices = u32(link.indices);
+    link.triangles = indices.length / 3;  // decoded once, shown on hover
     if (positions.length) {
       const geometry = new THREE.BufferGeometry();
       geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
-      geometry.setIndex(new THREE.BufferAttribute(u32(link.indices), 1));
+      geometry.setIndex(new THREE.BufferAttribute(indices, 1));
       geometry.computeVertexNormals();
       const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: 0xd7dae0, roughness: 0.75, metalness: 0.05 }));
       mesh.userData.link = link;
@@ -240,7 +242,7 @@ function addRobot(robot, poseOf) {
 function linkHtml(link) {
   const s = link.stats;
   let html = `<h2>link</h2><table><tr><td>name</td><td>${esc(link.name)}</td></tr><tr><td>spheres</td><td>${link.spheres.length}</td></tr>`;
-  html += `<tr><td>triangles</td><td>${(link.indices ? u32(link.indices).length / 3 : 0)}</td></tr>`;
+  html += `<tr><td>triangles</td><td>${link.triangles}</td></tr>`;
   if (s) {
     html += `<tr><td>coverage</td><td>${fmt(100 * s.coverage, 2)} % of surface samples</td></tr>`;
     html += `<tr><td>largest gap</td><td>${fmt(1000 * s.max_gap_m, 2)} mm</td></tr>`;
