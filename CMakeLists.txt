@@ -34,6 +34,8 @@ find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(TinyXML REQUIRED)  # cmake/FindTinyXML.cmake: the SRDF reader's XML parser
+# MuJoCo for `tangent eval` only (tools/eval; the tests use its target too)
+find_package(mujoco QUIET)
 
 # Warnings live on an interface target that only our own targets link, so consumers of the
 # installed package do not inherit them.

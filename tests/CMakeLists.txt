@@ -77,6 +77,11 @@ if(TANGENT_BUILD_TESTS)
     SOURCES tools/validate_test.cpp tools/view_test.cpp
     LIBS tangent_cli)
 
+  # `tangent eval` (MuJoCo): its pieces and a few closed-loop episodes; eval/tests.cmake has the CLI
+  if(TARGET tangent_eval)
+    include(eval/tests.cmake)
+  endif()
+
   # the suite's own rules: a test file per source file, no unseeded randomness
   add_test(NAME lint.tests COMMAND bash ${PROJECT_SOURCE_DIR}/tools/lint_tests.sh ${PROJECT_SOURCE_DIR})
   set_tests_properties(lint.tests PROPERTIES PASS_REGULAR_EXPRESSION "lint: ok")
@@ -95,7 +100,8 @@ if(TANGENT_BUILD_TESTS)
     ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml
     ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3_spheres.yaml
     ${PROJECT_SOURCE_DIR}/data/robots/iiwa14/iiwa14.yaml
-    ${PROJECT_SOURCE_DIR}/data/robots/iiwa14/iiwa14_spheres.yaml)
+    ${PROJECT_SOURCE_DIR}/data/robots/iiwa14/iiwa14_spheres.yaml
+    ${PROJECT_SOURCE_DIR}/data/filters/air_hockey_challenge.yaml)
   set_tests_properties(cli.validate_samples PROPERTIES PASS_REGULAR_EXPRESSION "^ok\n$")
   add_test(NAME cli.validate_rejects COMMAND ${TANGENT_BIN} validate
     ${CMAKE_CURRENT_SOURCE_DIR}/constraints/testdata/malformed/box_rotation_det.yaml)

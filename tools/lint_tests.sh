@@ -28,6 +28,7 @@ check_dir calib/src tests/calib
 check_dir perception/src tests/perception
 check_dir perception/src/detail tests/perception
 check_dir live/src tests/live
+check_dir tools/eval/src tests/eval
 
 if hits=$(grep -rnE '(::Random\(|[^_a-zA-Z]s?rand\()' tests --include='*.cpp' --include='*.hpp' |
           grep -v '^tests/common/seeded_random.hpp:'); then

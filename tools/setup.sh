@@ -29,6 +29,7 @@ packages=(
   liborocos-kdl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
+  libmujoco-dev python3-distributed
 )
 
 # tangent view's pages and their browser tests: three.js and puppeteer-core from npm, Debian's
