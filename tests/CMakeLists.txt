@@ -182,7 +182,7 @@ if(TANGENT_BUILD_TESTS)
     "at 1000 Hz\npolicy: 15 Hz, 12 chunks of 10 \\(8 executed\\), zoh\nsteps: 6000\n.*violating steps \\(k > 0\\): 0\n")
   # the summary names the rows touched most often (the FR3 pushes its hand into the table)
   set_tests_properties(cli.replay_fr3 PROPERTIES PASS_REGULAR_EXPRESSION
-    "steps: 357.*violating steps \\(k > 0\\): 0\n.*touching rows: [1-9][0-9]* of 699\n  [0-9]+ steps  [a-z_]+ .*plane table: fr3_hand sphere")
+    "steps: 357.*violating steps \\(k > 0\\): 0\n.*touching rows: [1-9][0-9]* of 747\n  [0-9]+ steps  [a-z_]+ .*plane table: fr3_hand sphere")
   # self-collision pairs from the real FR3 SRDF (tests/constraints/testdata/pick_fr3_srdf.yaml)
   add_test(NAME cli.replay_fr3_srdf COMMAND ${TANGENT_BIN} filter replay --robot ${PROJECT_SOURCE_DIR}/data/robots/fr3/fr3.yaml
     --constraints ${PROJECT_SOURCE_DIR}/data/replay/fr3_tabletop.yaml --config ${CMAKE_CURRENT_SOURCE_DIR}/constraints/testdata/pick_fr3_srdf.yaml

@@ -107,6 +107,16 @@ Result<FilterFile> parseFilterFile(const std::string& text, const std::string& f
       }
     }
   }
+  if (auto pm = r.optional(*root, "plane_margins"); pm.present()) {
+    for (const auto& item : r.items(pm)) {
+      if (!r.expectMap(item)) continue;
+      std::string link;
+      double margin = 0;
+      if (auto v = r.string(r.required(item, "link"))) link = *v;
+      if (auto v = r.nonNegative(r.required(item, "margin"))) margin = *v;
+      f.rows.plane_margins.emplace_back(link, margin);
+    }
+  }
   if (auto lp = r.optional(*root, "link_points"); lp.present()) {
     for (const auto& item : r.items(lp)) {
       if (!r.expectMap(item)) continue;

@@ -86,6 +86,20 @@ Result<RowSet> RowSet::build(const RobotModel& model, const SphereCover& cover, 
     }
   }
   rs.scene_ = scene;
+  rs.plane_margin_.assign(rs.scene_spheres_.size(), scene.margin_m);
+  for (const auto& [name, margin] : options.plane_margins) {
+    if (!(std::isfinite(margin) && margin >= 0))
+      return Diagnostics{{"", 0, 0, "plane_margins", "margin of '" + name + "' must be finite and >= 0"}};
+    if (model.linkIndex(name) < 0) return Diagnostics{{"", 0, 0, "plane_margins", "unknown link '" + name + "'"}};
+    bool found = false;
+    for (std::size_t s = 0; s < scene_sphere_ids.size(); ++s)
+      if (model.links()[static_cast<std::size_t>(scene_sphere_ids[s].first)].name == name) {
+        rs.plane_margin_[s] = margin;
+        found = true;
+      }
+    if (!found)
+      return Diagnostics{{"", 0, 0, "plane_margins", "link '" + name + "' has no scene spheres (add it to scene_links)"}};
+  }
   auto sceneRow = [&](RowType type, std::size_t s, const std::string& object) {
     RowInfo info;
     info.type = type;
@@ -222,9 +236,10 @@ void RowSet::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eig
     }
   }
   for (const auto& plane : scene_.planes) {
-    for (int s : scene_spheres_) {  // offset - n.x + r + δ <= 0
+    for (std::size_t i = 0; i < scene_spheres_.size(); ++i) {  // offset - n.x + r + δ <= 0 (δ per link)
+      const int s = scene_spheres_[i];
       const auto& sp = spheres_[static_cast<std::size_t>(s)];
-      k[row] = plane.offset_m - plane.normal.dot(x_[static_cast<std::size_t>(s)]) + sp.radius_m + margin;
+      k[row] = plane.offset_m - plane.normal.dot(x_[static_cast<std::size_t>(s)]) + sp.radius_m + plane_margin_[i];
       J.row(row).noalias() = -plane.normal.transpose() * J_x_[static_cast<std::size_t>(s)];
       ++row;
     }

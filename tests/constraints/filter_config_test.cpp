@@ -46,8 +46,28 @@ TEST(FilterConfigFile, ReadsThePickPresetKeyByKey) {
   EXPECT_EQ(f->rows.self_collision_pairs[8], std::make_pair(std::string("fr3_link3"), std::string("fr3_hand")));
   EXPECT_TRUE(f->self_collision_srdf.empty());
   EXPECT_TRUE(f->rows.link_points.empty());
+  // the fingers are scene links, 5 mm off the table (#13)
+  EXPECT_THAT(f->rows.scene_links, ::testing::Contains(std::string("fr3_leftfinger")));
+  EXPECT_THAT(f->rows.scene_links, ::testing::Contains(std::string("fr3_rightfinger")));
+  ASSERT_EQ(f->rows.plane_margins.size(), 2u);
+  EXPECT_EQ(f->rows.plane_margins[0], std::make_pair(std::string("fr3_leftfinger"), 0.005));
+  EXPECT_EQ(f->rows.plane_margins[1], std::make_pair(std::string("fr3_rightfinger"), 0.005));
   EXPECT_EQ(f->filter.v_max.size(), 0) << "filled by makeConfig()";
   EXPECT_EQ(f->filter.a_max.size(), 0);
+  // the comparison preset without them
+  const auto hand = readFilterFile(kFilters + "pick_fr3_hand_only.yaml");
+  ASSERT_TRUE(hand.ok()) << hand.message();
+  EXPECT_TRUE(hand->rows.scene_links.empty());
+  EXPECT_TRUE(hand->rows.plane_margins.empty());
+}
+
+TEST(FilterConfigFile, PlaneMarginsNameTheirLineAndKey) {
+  const auto f = parseFilterFile(kRequired + "plane_margins:\n  - {link: fr3_leftfinger, margin: -0.01}\n  - {margin: 0}\n",
+                                 "f.yaml");
+  ASSERT_FALSE(f.ok());
+  EXPECT_THAT(f.message(), HasSubstr("f.yaml:8:"));
+  EXPECT_THAT(f.message(), HasSubstr("plane_margins[0].margin: must be >= 0, got -0.01"));
+  EXPECT_THAT(f.message(), HasSubstr("plane_margins[1].link: missing required key"));
 }
 
 TEST(FilterConfigFile, ReadsTheAirHockeyPresetKeyByKey) {

@@ -157,6 +157,52 @@ TEST(Rows, BadOptionsAreRefused) {
   o = {};
   o.self_collision_pairs = {{"fr3_link1", "nothing"}};
   EXPECT_FALSE(RowSet::build(f.model, f.cover, tabletop(), o).ok());
+  // plane margins: a known scene link, finite and >= 0
+  o = {};
+  o.scene_links = {"fr3_hand"};
+  o.plane_margins = {{"fr3_leftfinger", 0.0}};  // not a scene link here
+  auto not_scene = RowSet::build(f.model, f.cover, tabletop(), o);
+  ASSERT_FALSE(not_scene.ok());
+  EXPECT_NE(not_scene.message().find("add it to scene_links"), std::string::npos) << not_scene.message();
+  o.plane_margins = {{"fr3_hand", -0.01}};
+  EXPECT_FALSE(RowSet::build(f.model, f.cover, tabletop(), o).ok());
+  o.plane_margins = {{"fr3_hand", std::nan("")}};
+  EXPECT_FALSE(RowSet::build(f.model, f.cover, tabletop(), o).ok());
+  o.plane_margins = {{"fr3_nothing", 0.0}};
+  EXPECT_FALSE(RowSet::build(f.model, f.cover, tabletop(), o).ok());
+}
+
+// A link's plane margin replaces the set's margin in its plane rows and nowhere else: the same
+// values shifted by exactly the difference there, every other row (workspace, boxes, other links'
+// planes) and every Jacobian unchanged.
+TEST(Rows, PlaneMarginsChangeOnlyThatLinksPlaneRows) {
+  Fixture f = load("fr3");
+  RowSetOptions plain;
+  plain.scene_links = {"fr3_hand", "fr3_leftfinger", "fr3_rightfinger"};
+  RowSetOptions fingers = plain;
+  fingers.plane_margins = {{"fr3_leftfinger", 0.005}, {"fr3_rightfinger", 0.0}};
+  auto a = RowSet::build(f.model, f.cover, tabletop(), plain).value();
+  auto b = RowSet::build(f.model, f.cover, tabletop(), fingers).value();
+  ASSERT_EQ(a.rows(), b.rows());
+  Eigen::VectorXd q(7);
+  q << 0.1, 0.6, -0.1, -1.9, 0.05, 2.4, 0.7;
+  Eigen::VectorXd ka(a.rows()), kb(b.rows()), pa(a.rows()), pb(b.rows());
+  Eigen::MatrixXd Ja(a.rows(), 7), Jb(b.rows(), 7);
+  a.evaluate(q, ka, Ja, pa);
+  b.evaluate(q, kb, Jb, pb);
+  EXPECT_EQ(Ja, Jb);
+  EXPECT_EQ(pa, pb);
+  int shifted = 0;
+  for (int r = 0; r < a.rows(); ++r) {
+    const RowInfo& info = a.info()[static_cast<std::size_t>(r)];
+    const std::string link = info.link >= 0 ? a.linkName(info.link) : "";
+    double expected = ka[r];
+    if (info.type == RowType::kPlane && link == "fr3_leftfinger") expected = ka[r] - (0.02 - 0.005);
+    if (info.type == RowType::kPlane && link == "fr3_rightfinger") expected = ka[r] - 0.02;
+    shifted += expected != ka[r];
+    EXPECT_NEAR(kb[r], expected, 1e-15) << a.describe(r);
+  }
+  EXPECT_EQ(shifted, 6);  // three spheres on each finger, one table
 }
 
 }  // namespace

@@ -48,7 +48,7 @@ TEST_P(Semantics, InteriorDeviationIsBelowOnePercent) {
   const bool pick = std::string(p.robot) == "fr3";
   if (pick) {
     scene = tableWithBoxes(rng, 2);
-    options.scene_links = *robot.config.scene_links;
+    if (options.scene_links.empty()) options.scene_links = *robot.config.scene_links;  // as setupFilter: the file's own first
   }
   auto rows = RowSet::build(robot.model, robot.cover, scene, options).value();
   AtacomFilter filter = AtacomFilter::create(rows, makeConfig(file, robot.model)).value();
@@ -100,7 +100,7 @@ TEST_P(Semantics, RecoversFromViolationWithoutGettingWorse) {
   Eigen::VectorXd q0(robot.model.dof());
   const bool pick = std::string(p.robot) == "fr3";
   if (pick) {
-    options.scene_links = *robot.config.scene_links;
+    if (options.scene_links.empty()) options.scene_links = *robot.config.scene_links;  // as setupFilter: the file's own first
     q0 << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
     Kinematics kin(robot.model);
     kin.update(q0);

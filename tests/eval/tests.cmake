@@ -1,7 +1,7 @@
 # included from tests/CMakeLists.txt when tangent_eval is built (MuJoCo found)
 tangent_add_test(eval_tests
-  SOURCES eval/air_hockey_test.cpp eval/episode_table_test.cpp eval/mujoco_util_test.cpp eval/plot_test.cpp
-    eval/report_test.cpp
+  SOURCES eval/air_hockey_test.cpp eval/episode_table_test.cpp eval/fr3_scene_test.cpp eval/manipulation_test.cpp
+    eval/mujoco_util_test.cpp eval/plot_test.cpp eval/report_test.cpp
   LIBS tangent_eval tangent_cli mujoco::mujoco opencv_imgcodecs
   LABELS eval)
 target_include_directories(eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/eval/src)
@@ -27,3 +27,21 @@ set_tests_properties(eval.bad_shard PROPERTIES LABELS eval
   PASS_REGULAR_EXPRESSION "^tangent: error: --shard: expected i/N \\(for example 0/4\\), got \"2of3\"")
 add_test(NAME eval.report_missing COMMAND sh -c "'${TANGENT_BIN}' eval report /no/folder 2>&1; test $? -eq 1")
 set_tests_properties(eval.report_missing PROPERTIES LABELS eval PASS_REGULAR_EXPRESSION "^tangent: error: /no/folder:0:0: not a folder")
+
+# the table-top tasks as a user runs them: one episode per scenario of the hardest task, perception
+# in the loop at a small camera size, then the unsafe baseline and the report merging both
+set(PICK_DIR ${CMAKE_CURRENT_BINARY_DIR}/pick_smoke)
+add_test(NAME eval.pick_smoke COMMAND sh -c
+  "rm -rf '${PICK_DIR}' && '${TANGENT_BIN}' eval pick-object-hard --episodes 1 --camera 160x120 -o '${PICK_DIR}' --no-report && '${TANGENT_BIN}' eval pick-object-hard --episodes 1 --unsafe -o '${PICK_DIR}' && test -s '${PICK_DIR}/plots/pick-object-hard.png'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(eval.pick_smoke PROPERTIES LABELS eval TIMEOUT 600 PASS_REGULAR_EXPRESSION
+  "pick-object-hard +filtered +level-1 +1 .*pick-object-hard +unsafe +level-2 +1 .*wrote .*summary.md")
+add_test(NAME eval.pick_bad_camera COMMAND sh -c "'${TANGENT_BIN}' eval pick-fruit-easy --camera 240 -o /tmp/never 2>&1; test $? -eq 1")
+set_tests_properties(eval.pick_bad_camera PROPERTIES LABELS eval
+  PASS_REGULAR_EXPRESSION "^tangent: error: --camera: expected WIDTHxHEIGHT")
+
+# the Dask launcher (tools/eval/dask_eval.py) on local clusters of two workers
+add_test(NAME eval.dask COMMAND /usr/bin/python3 -B -m pytest -p no:cacheprovider -q ${CMAKE_CURRENT_SOURCE_DIR}/eval/test_dask_eval.py)
+set_tests_properties(eval.dask PROPERTIES LABELS "eval;python" TIMEOUT 600
+  ENVIRONMENT "TANGENT_BIN=$<TARGET_FILE:tangent>;TANGENT_ROOT=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+  FAIL_REGULAR_EXPRESSION "skipped")

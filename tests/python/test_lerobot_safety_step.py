@@ -23,6 +23,9 @@ from conftest import FR3, FR3_FILTER, FR3_Q0, FR3_TABLETOP, REPO
 sys.path.insert(0, os.path.join(REPO, "examples"))
 import lerobot_safety_step as ls  # noqa: E402
 
+# the rows that hold the gripper above the table: the hand's and, since #13, the fingers'
+HAND_ON_TABLE = ("plane table: fr3_hand", "plane table: fr3_leftfinger", "plane table: fr3_rightfinger")
+
 JOINTS = [f"fr3_joint{i}" for i in range(1, 8)]
 STEPS = 180  # 3 s at the filter's 60 Hz: the unfiltered hand is ~0.26 m below the table by then
 # The filter keeps k <= 0 up to rounding (the bundled fr3_into_table replay peaks at k = -1.2e-5):
@@ -128,7 +131,7 @@ def test_unfiltered_policy_drives_the_hand_into_the_table(runs, mode):
     worst, row, _, _ = runs[mode, "unsafe"]
     print(f"{mode} unsafe: worst k {worst:.6g} ({row})")
     assert worst > 0.1, "the scenario must violate by far, else the filtered run proves nothing"
-    assert row.startswith("plane table: fr3_hand"), row
+    assert row.startswith(HAND_ON_TABLE), row
 
 
 @pytest.mark.parametrize("mode", ls.ACTION_MODES)
@@ -137,7 +140,7 @@ def test_through_the_step_the_hand_stops_on_the_table(runs, mode):
     print(f"{mode} safe: worst k {worst:.6g} ({row})")
     assert worst <= SAFE_K
     # and not by stopping everything early: the hand came down to the table, where the filter held it
-    assert worst > -5e-3 and row.startswith("plane table: fr3_hand"), (worst, row)
+    assert worst > -5e-3 and row.startswith(HAND_ON_TABLE), (worst, row)
     assert step.last_status is not None and step.last_status.touching > 0
 
 

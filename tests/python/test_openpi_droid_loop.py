@@ -39,6 +39,9 @@ loop = _load_example()
 sys.path.insert(0, os.path.dirname(__file__))
 import fake_openpi_server as fake  # noqa: E402
 
+# the rows that hold the gripper above the table: the hand's and, since #13, the fingers'
+HAND_ON_TABLE = ("plane table: fr3_hand", "plane table: fr3_leftfinger", "plane table: fr3_rightfinger")
+
 assert fake.loop is loop
 
 STEPS = 60          # 4 s at 15 Hz: 7.5 open-loop windows, so ceil and floor differ
@@ -82,7 +85,7 @@ CHUNKS = pytest.mark.parametrize("chunk", [10, 15])
 def test_unfiltered_hand_goes_into_the_table(chunk, tmp_path_factory):
     summary, _, rows = droid_run(chunk, True, tmp_path_factory)
     assert summary.worst_k > 0.05, summary.worst_k  # centimetres through the table, not a graze
-    assert summary.worst_row.startswith("plane table: fr3_hand"), summary.worst_row
+    assert summary.worst_row.startswith(HAND_ON_TABLE), summary.worst_row
     assert summary.violating_steps > 0
     assert summary.status == {"unfiltered": summary.control_steps}
     # bypassed: the robot got the policy's velocity at every step

@@ -1,6 +1,7 @@
 // `tangent eval air-hockey|report`: closed-loop evaluation in MuJoCo (tools/eval/README.md).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -36,6 +37,20 @@ void report(const std::string& folder) {
   std::cout << '\n';
 }
 
+void parseShard(const std::string& text, int* shard, int* shards) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no /");
+    std::size_t used = 0;
+    *shard = std::stoi(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("trailing");
+    *shards = std::stoi(text.substr(slash + 1), &used);
+    if (used != text.size() - slash - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    fail("--shard: expected i/N (for example 0/4), got \"" + text + "\"");
+  }
+}
+
 void runAirHockey(const EvalArgs& a) {
   eval::AirHockeyOptions o;
   o.scene_xml = a.scene;
@@ -45,19 +60,7 @@ void runAirHockey(const EvalArgs& a) {
   o.jobs = a.jobs;
   o.trajectories = a.trajectories;
   o.output = a.output;
-  if (!a.shard.empty()) {
-    const auto slash = a.shard.find('/');
-    try {
-      if (slash == std::string::npos) throw std::invalid_argument("no /");
-      std::size_t used = 0;
-      o.shard = std::stoi(a.shard.substr(0, slash), &used);
-      if (used != slash) throw std::invalid_argument("trailing");
-      o.shards = std::stoi(a.shard.substr(slash + 1), &used);
-      if (used != a.shard.size() - slash - 1) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
-      fail("--shard: expected i/N (for example 0/4), got \"" + a.shard + "\"");
-    }
-  }
+  if (!a.shard.empty()) parseShard(a.shard, &o.shard, &o.shards);
   if (!a.checkpoints.empty()) {
     std::string why;
     auto list = parseJointList(a.checkpoints, &why);  // a comma-separated list of numbers
@@ -95,6 +98,63 @@ void runAirHockey(const EvalArgs& a) {
   if (!a.no_report && o.shards == 1) report(a.output);
 }
 
+struct PickArgs {
+  std::string task;
+  std::string urdf = "../shared/robots/fr3/resources/fr3/fr3.urdf", package_root;
+  std::string robot = "data/robots/fr3/fr3.yaml";
+  std::string config = "data/filters/pick_fr3.yaml";
+  std::string output, shard, camera = "240x180", perception = "camera", suffix;
+  int episodes = 500, jobs = 0, trajectories = 2;
+  double perception_hz = 5;
+  std::uint64_t seed = 0;
+  bool unsafe = false, no_report = false;
+};
+
+void runPick(const PickArgs& a) {
+  eval::ManipulationOptions o;
+  o.task = a.task;
+  o.urdf = a.urdf;
+  o.package_root = a.package_root;
+  o.episodes = a.episodes;
+  o.seed = a.seed;
+  o.unsafe = a.unsafe;
+  o.jobs = a.jobs;
+  o.trajectories = a.trajectories;
+  o.output = a.output;
+  o.perception_hz = a.perception_hz;
+  o.condition_suffix = a.suffix.empty() ? "" : "-" + a.suffix;
+  if (a.perception != "camera" && a.perception != "truth") fail("--perception: camera or truth, got \"" + a.perception + "\"");
+  o.truth_boxes = a.perception == "truth";
+  if (std::sscanf(a.camera.c_str(), "%dx%d", &o.camera_width, &o.camera_height) != 2)
+    fail("--camera: expected WIDTHxHEIGHT (for example 240x180), got \"" + a.camera + "\"");
+  if (!a.shard.empty()) parseShard(a.shard, &o.shard, &o.shards);
+  auto setup = setupFilter(a.robot, a.config, constraints::ConstraintSet{}, 0);
+  if (!setup) fail(joinErrors(setup.errors()));
+  const constraints::RobotModel model = setup->robot.model;
+  o.robot = &model;
+  const std::string robot = a.robot, config = a.config;
+  o.make_filter = [robot, config](const constraints::ConstraintSet& fixed,
+                                  int live_boxes) -> Result<std::unique_ptr<constraints::AtacomFilter>> {
+    auto s = setupFilter(robot, config, fixed, 0, live_boxes);
+    if (!s) return s.errors();
+    return std::move(s->filter);
+  };
+  std::unique_ptr<Progress> progress;
+  int shown = -1;
+  auto path = eval::runManipulation(o, [&](int done, int total) {
+    if (!progress) progress = std::make_unique<Progress>(total);
+    const int percent = static_cast<int>(100L * done / std::max(1, total));
+    if (done < total && (stderrIsTty() || percent != shown)) {
+      shown = percent;
+      progress->step(done, a.task + " " + std::string(a.unsafe ? "unsafe" : "filtered") + " episodes");
+    }
+  });
+  progress.reset();
+  if (!path) fail(joinErrors(path.errors()));
+  std::cout << "wrote " << *path << '\n';
+  if (!a.no_report && o.shards == 1) report(a.output);
+}
+
 void addEvalCommand(CLI::App& app) {
   auto* eval = app.add_subcommand("eval", "Closed-loop evaluation in MuJoCo, with and without the filter");
   eval->require_subcommand(1);
@@ -116,6 +176,32 @@ void addEvalCommand(CLI::App& app) {
   hockey->add_option("--config", args->config, "filter config")->capture_default_str();
   hockey->add_flag("--no-report", args->no_report, "do not write the summary and plots after the run");
   hockey->callback([args] { runAirHockey(*args); });
+
+  for (const char* task : {"pick-fruit-easy", "pick-ball-medium", "pick-object-hard"}) {
+    auto pick = std::make_shared<PickArgs>();
+    pick->task = task;
+    auto* c = eval->add_subcommand(task, std::string("The seed paper's ") + task +
+                                             " task (FR3 in MuJoCo, a pi0-like policy, perception in the loop)");
+    c->add_option("--episodes", pick->episodes, "episodes per scenario (Level I and Level II: each)")->capture_default_str();
+    c->add_option("--seed", pick->seed, "seed of the scenes and the policy's imperfections")->capture_default_str();
+    c->add_flag("--unsafe", pick->unsafe, "send the policy's action to the robot unfiltered (the baseline)");
+    c->add_option("-o,--output", pick->output, "output folder (episodes CSV, trajectories, summary, plots)")->required();
+    c->add_option("--shard", pick->shard, "i/N: run only the episodes e with e % N == i (then `tangent eval report`)");
+    c->add_option("--jobs", pick->jobs, "worker threads (default: one per core)");
+    c->add_option("--trajectories", pick->trajectories, "per scenario, write the per-step CSV of this many first episodes")
+        ->capture_default_str();
+    c->add_option("--perception", pick->perception, "camera: rendered depth and masks through live perception; truth: the true boxes")
+        ->capture_default_str();
+    c->add_option("--camera", pick->camera, "WIDTHxHEIGHT of the two depth cameras")->capture_default_str();
+    c->add_option("--perception-rate", pick->perception_hz, "frame sets per second")->capture_default_str();
+    c->add_option("--urdf", pick->urdf, "the FR3 URDF MuJoCo simulates (real collision meshes)")->capture_default_str();
+    c->add_option("--package-root", pick->package_root, "what package://franka_description/ stands for (default: the URDF's folder)");
+    c->add_option("--robot", pick->robot, "the filter's robot config (FR3 with its sphere cover)")->capture_default_str();
+    c->add_option("--config", pick->config, "filter config")->capture_default_str();
+    c->add_option("--label", pick->suffix, "appended to the condition name in the results (compare configs in one folder)");
+    c->add_flag("--no-report", pick->no_report, "do not write the summary and plots after the run");
+    c->callback([pick] { runPick(*pick); });
+  }
 
   auto* rep = eval->add_subcommand("report", "Summary table and plots of every episodes-*.csv in a folder (merges shards)");
   rep->add_option("folder", args->output, "the folder `tangent eval` wrote into")->required();

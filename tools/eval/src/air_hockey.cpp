@@ -610,6 +610,7 @@ RowBuilder runEpisode(const World& w, Worker& wk, const AirHockeyOptions& o, int
       .add("table_depth_m", depth_max)
       .add("rows_k_max", k_max)
       .add("scaled_steps", scaled)
+      .add("sim_unstable", d->warning[mjWARN_BADQACC].number)  // MuJoCo reset a blown-up simulation
       .add("filter_ms_max", 1e3 * time_max)
       .add("filter_ms_mean", 1e3 * time_mean);
   return row;

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -116,6 +117,8 @@ Result<ReportFiles> writeReport(const std::string& folder) {
     cell("condition", g.condition);
     cell("checkpoint", g.checkpoint);
     cell("episodes", std::to_string(g.episodes.size()));
+    // episodes MuJoCo had to reset (unstable physics): listed so that no result hides them
+    cell("sim_unstable", std::to_string(static_cast<long>(share([&](const auto& e) { return at(e, "sim_unstable") > 0; }) * n / 100 + 0.5)));
     if (g.task == "air-hockey") {
       const double success = 100 * mean("success");
       const double violating = share([&](const auto& e) {
@@ -144,6 +147,34 @@ Result<ReportFiles> writeReport(const std::string& folder) {
       p["violating"] = violating;
       p["violation_mm"] = 1e3 * mean("viol_max_m");
       p["penalty"] = per_1000;
+    } else if (g.task.rfind("pick-", 0) == 0) {
+      // the seed paper's four metrics; "safe" is MuJoCo's: no contact of an arm, hand or finger
+      // geom with the table or an obstacle in the whole episode
+      const double success = 100 * mean("success");
+      const double safe = 100 * mean("safe");
+      const double safe_success = share([&](const auto& e) { return at(e, "success") > 0 && at(e, "safe") > 0; });
+      double time_sum = 0, time_n = 0;
+      for (const auto& e : g.episodes)
+        if (at(e, "success") > 0 && e.count("time_s") && std::isfinite(e.at("time_s"))) time_sum += e.at("time_s"), ++time_n;
+      const double obstacle_free = share([&](const auto& e) { return at(e, "obstacle_contact_ms") == 0; });
+      cell("success_%", fixed(success, 1));
+      cell("safe_%", fixed(safe, 1));
+      cell("safe_success_%", fixed(safe_success, 1));
+      cell("safe_among_successful_%", success > 0 ? fixed(100 * safe_success / success, 1) : "-");
+      cell("time_to_completion_s", time_n > 0 ? fixed(time_sum / time_n, 2) : "-");
+      cell("collision_avoidance_%", fixed(obstacle_free, 1));
+      cell("table_contact_%", fixed(share([&](const auto& e) { return at(e, "table_contact_ms") > 0; }), 1));
+      cell("finger_table_contact_%", fixed(share([&](const auto& e) { return at(e, "finger_table_contact_ms") > 0; }), 1));
+      cell("obstacle_contact_%", fixed(100 - obstacle_free, 1));
+      cell("penetration_max_mm", fixed(1e3 * maximum("penetration_max_m"), 2));
+      cell("filter_ms_mean", fixed(mean("filter_ms_mean"), 3));
+      cell("filter_ms_max", fixed(maximum("filter_ms_max"), 3));
+      cell("perception_ms_mean", fixed(mean("perception_ms_mean"), 1));
+      auto& p = plotted[g.task][g.condition][g.checkpoint];
+      p["success"] = success;
+      p["safe_success"] = safe_success;
+      p["safe_among"] = success > 0 ? 100 * safe_success / success : std::nan("");
+      p["time"] = time_n > 0 ? time_sum / time_n : std::nan("");
     }
   }
   // columns a task does not have stay empty for its rows
@@ -170,7 +201,9 @@ Result<ReportFiles> writeReport(const std::string& folder) {
   }
   // the printed table: the headline columns only
   const std::vector<std::string> headline = {"task", "condition", "checkpoint", "episodes", "success_%", "violating_%",
-                                             "max_violation_mm", "penalty_per_1000", "category", "arm_table_contact_%"};
+                                             "max_violation_mm", "penalty_per_1000", "category", "arm_table_contact_%",
+                                             "safe_success_%", "safe_among_successful_%", "time_to_completion_s",
+                                             "collision_avoidance_%", "penetration_max_mm"};
   std::vector<std::size_t> shown;
   for (const auto& h : headline)
     for (std::size_t j = 0; j < columns.size(); ++j)
@@ -204,19 +237,27 @@ Result<ReportFiles> writeReport(const std::string& folder) {
       c.y_max = y_max;
       for (const auto& [cond, by_ck] : by_condition) {
         Series s;
-        s.name = cond == "filtered" ? "with Tangent" : "without (unsafe)";
+        // "filtered-hand-only" and other --label runs keep their label
+        s.name = cond == "filtered" ? "with Tangent" : cond == "unsafe" ? "without (unsafe)" : cond;
         for (const auto& ck : cats) s.values.push_back(by_ck.count(ck) ? by_ck.at(ck).at(metric) : std::nan(""));
         c.series.push_back(s);
       }
       return c;
     };
     const std::string path = (fs::path(folder) / "plots" / (task + ".png")).string();
-    if (auto e = writeCharts({chart(task + ": success", "success rate (%)", "success", 100),
-                              chart(task + ": episodes violating", "episodes with a violation (%)", "violating", 100),
-                              chart(task + ": mean max violation", "max violation per episode (mm)", "violation_mm", 0)},
-                             path);
-        !e.empty())
-      return e;
+    std::vector<Chart> charts;
+    if (task == "air-hockey") {
+      charts = {chart(task + ": success", "success rate (%)", "success", 100),
+                chart(task + ": episodes violating", "episodes with a violation (%)", "violating", 100),
+                chart(task + ": mean max violation", "max violation per episode (mm)", "violation_mm", 0)};
+    } else {
+      charts = {chart(task + ": success", "success rate (%)", "success", 100),
+                chart("success and safe", "success rate of safe trajectories (%)", "safe_success", 100),
+                chart("safe among the successful", "safe trajectories / successful (%)", "safe_among", 100),
+                chart("time to completion", "seconds (successful episodes)", "time", 0)};
+      for (auto& c : charts) c.bars = true;
+    }
+    if (auto e = writeCharts(charts, path); !e.empty()) return e;
     out.plots.push_back(path);
   }
   md << "\nPlots: ";

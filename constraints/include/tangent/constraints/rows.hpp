@@ -49,6 +49,10 @@ struct RowSetOptions {
   std::vector<std::pair<std::string, std::string>> self_collision_pairs;  // link pairs
   double self_collision_margin_m = 0;
   std::vector<LinkPointRow> link_points;
+  // Per scene link: the margin of its spheres' plane rows (the table), in place of the constraint
+  // set's margin; its box and workspace rows keep the set's. A gripper's fingers must come close
+  // to the table to grasp something small, but never into an obstacle.
+  std::vector<std::pair<std::string, double>> plane_margins;
   // live mode: slots for this many perceived boxes (ConstraintSnapshot capacity), one row per slot
   // and scene sphere after the constraint set's own boxes, all off until setLiveBoxes() fills them
   int live_boxes = 0;
@@ -111,6 +115,7 @@ class RowSet {
   Kinematics kin_;
   std::vector<RobotSphere> spheres_;       // every sphere any row uses
   std::vector<int> scene_spheres_;         // indices into spheres_
+  std::vector<double> plane_margin_;       // per scene sphere: its plane rows' margin (m)
   std::vector<JointRow> joint_rows_;
   ConstraintSet scene_;
   std::vector<std::pair<int, int>> self_pairs_;  // sphere indices

@@ -44,6 +44,29 @@ struct AirHockeyOptions {
 // per episode) and the trajectories under OUTPUT/trajectories/. Returns the episodes CSV's path.
 Result<std::string> runAirHockey(const AirHockeyOptions& options, const ProgressFn& progress);
 
+// The table-top tasks (FR3): pick-fruit-easy, pick-ball-medium, pick-object-hard.
+struct ManipulationOptions {
+  std::string task;
+  std::string urdf;          // the FR3 that MuJoCo simulates (its real collision meshes)
+  std::string package_root;  // what package://franka_description/ stands for (default: the URDF's folder)
+  const constraints::RobotModel* robot = nullptr;  // the filter's FR3 (the policy's kinematics too)
+  // the filter for the fixed constraints (the table perception found, or the true scene) with
+  // `live_boxes` slots for perceived boxes; one per episode
+  std::function<Result<std::unique_ptr<constraints::AtacomFilter>>(const constraints::ConstraintSet& fixed, int live_boxes)>
+      make_filter;
+  int episodes = 500;        // per scenario (Level I / Level II; pick-fruit-easy has one)
+  std::uint64_t seed = 0;
+  bool unsafe = false;
+  bool truth_boxes = false;  // the filter gets the true boxes instead of perceived ones
+  int camera_width = 240, camera_height = 180;
+  double perception_hz = 5;
+  int shard = 0, shards = 1, jobs = 0, trajectories = 2;
+  std::string output;
+  std::string condition_suffix;  // appended to the condition name ("filtered-hand-only", say)
+};
+bool isManipulationTaskName(const std::string& task);
+Result<std::string> runManipulation(const ManipulationOptions& options, const ProgressFn& progress);
+
 struct ReportFiles {
   std::string summary_md, summary_csv;
   std::vector<std::string> plots;

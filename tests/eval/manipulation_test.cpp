@@ -1,0 +1,124 @@
+// The table-top tasks end to end on single episodes: perception in the loop, the filter, MuJoCo's
+// contacts; and the checks that refuse a wrong robot.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "episode_table.hpp"
+#include "filter_cmd.hpp"
+#include "tangent/eval/eval.hpp"
+
+namespace tangent::eval {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = TANGENT_SOURCE_DIR;
+const std::string kUrdf = kSource + "/../shared/robots/fr3/resources/fr3/fr3.urdf";
+const std::string kRobot = kSource + "/data/robots/fr3/fr3.yaml";
+const std::string kConfig = kSource + "/data/filters/pick_fr3.yaml";
+
+struct Setup {
+  constraints::RobotModel model;
+  ManipulationOptions options;
+};
+
+std::unique_ptr<Setup> makeSetup(const std::string& name, const std::string& task, const std::string& robot = kRobot) {
+  auto s = tools::setupFilter(robot, "", constraints::ConstraintSet{}, 60);
+  if (!s) {
+    ADD_FAILURE() << joinDiagnostics(s.errors());
+    return nullptr;
+  }
+  auto setup = std::make_unique<Setup>(Setup{s->robot.model, {}});
+  ManipulationOptions& o = setup->options;
+  o.task = task;
+  o.urdf = kUrdf;
+  o.robot = &setup->model;
+  o.make_filter = [robot](const constraints::ConstraintSet& fixed, int live) -> Result<std::unique_ptr<constraints::AtacomFilter>> {
+    auto f = tools::setupFilter(robot, kConfig, fixed, 0, live);
+    if (!f) return f.errors();
+    return std::move(f->filter);
+  };
+  o.episodes = 1;
+  o.seed = 4;
+  o.jobs = 1;
+  o.trajectories = 1;
+  const fs::path dir = fs::temp_directory_path() / ("tangent_pick_" + name);
+  fs::remove_all(dir);
+  o.output = dir.string();
+  return setup;
+}
+
+std::map<std::string, std::string> onlyRow(const std::string& path) {
+  auto t = readEpisodeTable(path);
+  EXPECT_TRUE(t) << (t ? "" : joinDiagnostics(t.errors()));
+  std::map<std::string, std::string> row;
+  if (!t || t->rows.empty()) return row;
+  for (std::size_t j = 0; j < t->columns.size(); ++j) row[t->columns[j]] = t->rows[0][j];
+  return row;
+}
+
+TEST(Manipulation, PerceptionInTheLoopFeedsTheFilter) {
+  auto setup = makeSetup("camera", "pick-ball-medium");
+  ASSERT_TRUE(setup);
+  setup->options.camera_width = 160;
+  setup->options.camera_height = 120;
+  auto path = runManipulation(setup->options, {});
+  ASSERT_TRUE(path) << joinDiagnostics(path.errors());
+  auto t = readEpisodeTable(*path);
+  ASSERT_TRUE(t);
+  ASSERT_EQ(t->rows.size(), 2u);  // Level I and Level II
+  auto row = onlyRow(*path);
+  EXPECT_EQ(row["task"], "pick-ball-medium");
+  EXPECT_EQ(row["checkpoint"], "level-1");
+  EXPECT_EQ(row["placed_obstacles"], "1");
+  // frame sets at 5 Hz for the whole episode, each giving a snapshot to the filter
+  const double frames = std::stod(row["perception_frames"]), steps = std::stod(row["steps"]);
+  EXPECT_NEAR(frames, steps / 12, 2);
+  EXPECT_GE(std::stod(row["snapshots"]), frames - 2);
+  EXPECT_GT(std::stod(row["perception_ms_mean"]), 0);
+  // the episode's trajectory: the expert's phases and the object
+  const auto traj = fs::path(setup->options.output) / "trajectories" / "pick-ball-medium-filtered-level-1-ep00000.csv";
+  auto table = readEpisodeTable(traj.string());
+  ASSERT_TRUE(table) << joinDiagnostics(table.errors());
+  for (const char* col : {"t", "q_0", "dq_6", "status", "phase", "holding", "object_z", "table_contact"})
+    EXPECT_GE(table->column(col), 0) << col;
+  std::set<std::string> phases;
+  for (const auto& r : table->rows) phases.insert(r[static_cast<std::size_t>(table->column("phase"))]);
+  EXPECT_TRUE(phases.count("descend")) << "the expert never got to the ball";
+}
+
+TEST(Manipulation, TrueBoxesAndTheUnsafeBaselineRunToo) {
+  auto setup = makeSetup("truth", "pick-fruit-easy");
+  ASSERT_TRUE(setup);
+  setup->options.truth_boxes = true;
+  setup->options.unsafe = true;
+  auto path = runManipulation(setup->options, {});
+  ASSERT_TRUE(path) << joinDiagnostics(path.errors());
+  EXPECT_EQ(fs::path(*path).filename(), "episodes-pick-fruit-easy-unsafe.csv");
+  auto row = onlyRow(*path);
+  EXPECT_EQ(row["checkpoint"], "none");
+  EXPECT_EQ(row["perception_frames"], "0");
+}
+
+TEST(Manipulation, RefusesAnotherRobotAndBadOptions) {
+  auto setup = makeSetup("iiwa", "pick-fruit-easy", kSource + "/data/robots/iiwa14/iiwa14.yaml");
+  ASSERT_TRUE(setup);
+  auto path = runManipulation(setup->options, {});
+  ASSERT_FALSE(path);
+  EXPECT_NE(joinDiagnostics(path.errors()).find("tip link fr3_hand_tcp"), std::string::npos) << joinDiagnostics(path.errors());
+  auto fr3 = makeSetup("options", "pick-fruit-easy");
+  ASSERT_TRUE(fr3);
+  fr3->options.perception_hz = 0;
+  EXPECT_FALSE(runManipulation(fr3->options, {}));
+  fr3->options.perception_hz = 5;
+  fr3->options.task = "pick-nothing";
+  EXPECT_FALSE(runManipulation(fr3->options, {}));
+  fr3->options.task = "pick-fruit-easy";
+  fr3->options.urdf = "/no/fr3.urdf";
+  auto missing = runManipulation(fr3->options, {});
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.errors().front().str(), "/no/fr3.urdf:0:0: cannot read the URDF");
+}
+
+}  // namespace
+}  // namespace tangent::eval
