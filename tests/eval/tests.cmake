@@ -45,3 +45,12 @@ add_test(NAME eval.dask COMMAND /usr/bin/python3 -B -m pytest -p no:cacheprovide
 set_tests_properties(eval.dask PROPERTIES LABELS "eval;python" TIMEOUT 600
   ENVIRONMENT "TANGENT_BIN=$<TARGET_FILE:tangent>;TANGENT_ROOT=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
   FAIL_REGULAR_EXPRESSION "skipped")
+# the other two table-top tasks, one episode per scenario each (the fruit task has one scenario)
+foreach(task pick-fruit-easy pick-ball-medium)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${task}_smoke)
+  add_test(NAME eval.${task}_smoke COMMAND sh -c
+    "rm -rf '${dir}' && '${TANGENT_BIN}' eval ${task} --episodes 1 --camera 160x120 -o '${dir}' --no-report && '${TANGENT_BIN}' eval ${task} --episodes 1 --unsafe --camera 160x120 -o '${dir}'"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(eval.${task}_smoke PROPERTIES LABELS eval TIMEOUT 600 PASS_REGULAR_EXPRESSION
+    "${task} +filtered .*${task} +unsafe .*wrote .*summary.md")
+endforeach()
