@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -22,6 +23,14 @@ struct EvalArgs {
   std::uint64_t seed = 0;
   bool unsafe = false, no_report = false;
 };
+
+// the defaults are relative to the repository root: say so when one is missing
+void requireFile(const std::string& path, const char* option) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    fail(path + ": not found (" + option + "; the default is relative to the repository root: run from there or give " + option +
+         ")");
+}
 
 std::string joinErrors(const Diagnostics& errors) {
   std::string lines;
@@ -70,6 +79,9 @@ void runAirHockey(const EvalArgs& a) {
       o.checkpoints.push_back(static_cast<int>(c) - 1);
     }
   }
+  requireFile(a.scene, "--scene");
+  requireFile(a.robot, "--robot");
+  requireFile(a.config, "--config");
   // the robot and an empty scene: the Challenge's constraints are all rows of the filter config
   auto setup = setupFilter(a.robot, a.config, constraints::ConstraintSet{}, 0);
   if (!setup) fail(joinErrors(setup.errors()));
@@ -128,6 +140,9 @@ void runPick(const PickArgs& a) {
   if (std::sscanf(a.camera.c_str(), "%dx%d", &o.camera_width, &o.camera_height) != 2)
     fail("--camera: expected WIDTHxHEIGHT (for example 240x180), got \"" + a.camera + "\"");
   if (!a.shard.empty()) parseShard(a.shard, &o.shard, &o.shards);
+  requireFile(a.urdf, "--urdf");
+  requireFile(a.robot, "--robot");
+  requireFile(a.config, "--config");
   auto setup = setupFilter(a.robot, a.config, constraints::ConstraintSet{}, 0);
   if (!setup) fail(joinErrors(setup.errors()));
   const constraints::RobotModel model = setup->robot.model;
