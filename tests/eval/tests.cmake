@@ -28,13 +28,14 @@ set_tests_properties(eval.bad_shard PROPERTIES LABELS eval
 add_test(NAME eval.report_missing COMMAND sh -c "'${TANGENT_BIN}' eval report /no/folder 2>&1; test $? -eq 1")
 set_tests_properties(eval.report_missing PROPERTIES LABELS eval PASS_REGULAR_EXPRESSION "^tangent: error: /no/folder:0:0: not a folder")
 
+# (labelled heavy too: minutes under ASan, so tools/sanitize.sh leaves them to the normal suite)
 # the table-top tasks as a user runs them: one episode per scenario of the hardest task, perception
 # in the loop at a small camera size, then the unsafe baseline and the report merging both
 set(PICK_DIR ${CMAKE_CURRENT_BINARY_DIR}/pick_smoke)
 add_test(NAME eval.pick_smoke COMMAND sh -c
   "rm -rf '${PICK_DIR}' && '${TANGENT_BIN}' eval pick-object-hard --episodes 1 --camera 160x120 -o '${PICK_DIR}' --no-report && '${TANGENT_BIN}' eval pick-object-hard --episodes 1 --unsafe -o '${PICK_DIR}' && test -s '${PICK_DIR}/plots/pick-object-hard.png'"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(eval.pick_smoke PROPERTIES LABELS eval TIMEOUT 600 PASS_REGULAR_EXPRESSION
+set_tests_properties(eval.pick_smoke PROPERTIES LABELS "eval;heavy" TIMEOUT 600 PASS_REGULAR_EXPRESSION
   "pick-object-hard +filtered +level-1 +1 .*pick-object-hard +unsafe +level-2 +1 .*wrote .*summary.md")
 add_test(NAME eval.pick_bad_camera COMMAND sh -c "'${TANGENT_BIN}' eval pick-fruit-easy --camera 240 -o /tmp/never 2>&1; test $? -eq 1")
 set_tests_properties(eval.pick_bad_camera PROPERTIES LABELS eval
@@ -42,7 +43,7 @@ set_tests_properties(eval.pick_bad_camera PROPERTIES LABELS eval
 
 # the Dask launcher (tools/eval/dask_eval.py) on local clusters of two workers
 add_test(NAME eval.dask COMMAND /usr/bin/python3 -B -m pytest -p no:cacheprovider -q ${CMAKE_CURRENT_SOURCE_DIR}/eval/test_dask_eval.py)
-set_tests_properties(eval.dask PROPERTIES LABELS "eval;python" TIMEOUT 600
+set_tests_properties(eval.dask PROPERTIES LABELS "eval;python;heavy" TIMEOUT 600
   ENVIRONMENT "TANGENT_BIN=$<TARGET_FILE:tangent>;TANGENT_ROOT=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
   FAIL_REGULAR_EXPRESSION "skipped")
 # the other two table-top tasks, one episode per scenario each (the fruit task has one scenario)
@@ -51,6 +52,6 @@ foreach(task pick-fruit-easy pick-ball-medium)
   add_test(NAME eval.${task}_smoke COMMAND sh -c
     "rm -rf '${dir}' && '${TANGENT_BIN}' eval ${task} --episodes 1 --camera 160x120 -o '${dir}' --no-report && '${TANGENT_BIN}' eval ${task} --episodes 1 --unsafe --camera 160x120 -o '${dir}'"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(eval.${task}_smoke PROPERTIES LABELS eval TIMEOUT 600 PASS_REGULAR_EXPRESSION
+  set_tests_properties(eval.${task}_smoke PROPERTIES LABELS "eval;heavy" TIMEOUT 600 PASS_REGULAR_EXPRESSION
     "${task} +filtered .*${task} +unsafe .*wrote .*summary.md")
 endforeach()
