@@ -5,8 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <regex>
-#include <set>
 #include <sstream>
 
 #include "mujoco_util.hpp"
@@ -58,29 +56,33 @@ Result<RobotMjcf> convertUrdf(const std::string& urdf, const std::string& packag
   std::string text = readText(urdf);
   if (text.empty()) return Diagnostics{{urdf, 0, 0, "", "cannot read the URDF"}};
   // MuJoCo cannot read the visual meshes (COLLADA) and has no use for them
-  text = std::regex_replace(text, std::regex("<visual[\\s\\S]*?</visual>"), "");
+  for (auto open = text.find("<visual"); open != std::string::npos; open = text.find("<visual", open)) {
+    const auto close = text.find("</visual>", open);
+    if (close == std::string::npos) return Diagnostics{{urdf, 0, 0, "", "a <visual> element is not closed"}};
+    text.erase(open, close + 9 - open);
+  }
   std::error_code ec;
   const fs::path dir = fs::path(work_dir) / "meshes";
   fs::create_directories(dir, ec);
   if (ec) return Diagnostics{{work_dir, 0, 0, "", "cannot create the folder: " + ec.message()}};
   // MuJoCo's URDF reader keeps only a mesh's file name: link every mesh into one folder, under
-  // its own name, and refuse two meshes that share one
-  const std::regex mesh_re("filename=\"package://franka_description/([^\"]+)\"");
-  std::set<std::string> names;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), mesh_re); it != std::sregex_iterator(); ++it) {
-    const fs::path source = fs::path(package_root) / (*it)[1].str();
-    const std::string name = source.filename().string();
+  // its own name (the FR3's are unique: link0..7, hand)
+  const std::string prefix = "package://franka_description/";
+  for (auto at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at)) {
+    const auto end = text.find('"', at);
+    if (end == std::string::npos) return Diagnostics{{urdf, 0, 0, "", "a mesh filename is not closed"}};
+    const fs::path source = fs::path(package_root) / text.substr(at + prefix.size(), end - at - prefix.size());
     if (!fs::exists(source)) return Diagnostics{{urdf, 0, 0, "", "mesh " + source.string() + " does not exist"}};
-    if (!names.insert(name).second) continue;
-    const fs::path link = dir / name;
+    const fs::path link = dir / source.filename();
     fs::remove(link, ec);
     fs::create_symlink(fs::absolute(source), link, ec);
     if (ec) return Diagnostics{{link.string(), 0, 0, "", "cannot link the mesh: " + ec.message()}};
+    text.erase(at, prefix.size());
   }
-  text = std::regex_replace(text, std::regex("package://franka_description/"), "");
-  text = std::regex_replace(text, std::regex("(<robot[^>]*>)"),
-                            "$1\n  <mujoco><compiler fusestatic=\"false\" meshdir=\"" + fs::absolute(dir).string() + "/\"/></mujoco>",
-                            std::regex_constants::format_first_only);
+  const auto robot_tag = text.find("<robot");
+  const auto robot_end = robot_tag == std::string::npos ? std::string::npos : text.find('>', robot_tag);
+  if (robot_end == std::string::npos) return Diagnostics{{urdf, 0, 0, "", "no <robot> element"}};
+  text.insert(robot_end + 1, "\n  <mujoco><compiler fusestatic=\"false\" meshdir=\"" + fs::absolute(dir).string() + "/\"/></mujoco>");
   const std::string urdf_out = (fs::path(work_dir) / "robot.urdf").string();
   const std::string mjcf_out = (fs::path(work_dir) / "robot.xml").string();
   std::ofstream(urdf_out) << text;
@@ -99,8 +101,11 @@ Result<RobotMjcf> convertUrdf(const std::string& urdf, const std::string& packag
   if (out.bodies.empty()) return Diagnostics{{mjcf_out, 0, 0, "", "no <worldbody> in MuJoCo's conversion"}};
   // the arm joints get the rotor inertia real arms have (and which keeps link 7, whose own
   // inertia is 6e-7 kg m², stable at 600 Hz)
-  out.bodies = std::regex_replace(out.bodies, std::regex("<joint name=\"(fr3_joint[1-7])\""),
-                                  "<joint armature=\"0.1\" name=\"$1\"");
+  for (int j = 1; j <= 7; ++j) {
+    const std::string from = "<joint name=\"fr3_joint" + std::to_string(j) + "\"";
+    const auto at = out.bodies.find(from);
+    if (at != std::string::npos) out.bodies.replace(at, from.size(), "<joint armature=\"0.1\" name=\"fr3_joint" + std::to_string(j) + "\"");
+  }
   return out;
 }
 
