@@ -384,7 +384,7 @@ struct Policy {
 
 struct Worker {
   DataPtr d, probe;
-  std::unique_ptr<AtacomFilter> prototype;
+  std::unique_ptr<AtacomFilter> prototype;  // built once per worker before the run: the factory works
   std::unique_ptr<CartesianPolicy> cartesian;
   std::unique_ptr<constraints::Kinematics> kin;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M;  // mj_fullM's layout
@@ -422,7 +422,10 @@ RowBuilder runEpisode(const World& w, Worker& wk, const AirHockeyOptions& o, int
   d->qvel[w.puck_dof[1]] = speed * std::sin(heading);
   mj_forward(m, d);
 
-  AtacomFilter filter = *wk.prototype;  // a fresh copy: no memory carried over between episodes
+  // a fresh filter: no memory carried over between episodes (the factory was checked once per
+  // worker before the run, so value() only throws if a file vanished mid-run: runAirHockey reports it)
+  std::unique_ptr<AtacomFilter> fresh = o.make_filter().value();
+  AtacomFilter& filter = *fresh;
   PolicyRunner runner(filter, {kPolicyRate, kChunk, 1, constraints::Interpolation::kZeroOrderHold}, wk.cartesian.get());
   Eigen::Matrix<double, 3, kChunk> chunk;
   VectorXd q(7), dq(7), dq_safe(7), dq_cmd(7), q_target(7), dq_target(7), q_next(7);
@@ -675,6 +678,7 @@ Result<std::string> runAirHockey(const AirHockeyOptions& o, const ProgressFn& pr
   std::atomic<int> done{0};
   const int total = static_cast<int>(jobs.size());
   if (progress) progress(0, total);
+  try {
   parallelFor(jobs.size(), threads, [&](std::size_t i) {
     Worker* wk = nullptr;
     {
@@ -688,6 +692,9 @@ Result<std::string> runAirHockey(const AirHockeyOptions& o, const ProgressFn& pr
     free_workers.push_back(wk);
     if (progress) progress(++done, total);
   });
+  } catch (const std::exception& e) {
+    return fail("filter", e.what());
+  }
 
   namespace fs = std::filesystem;
   std::error_code ec;
