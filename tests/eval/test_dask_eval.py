@@ -166,7 +166,7 @@ def test_a_failing_shard_fails_the_run_without_a_report(scheduler, tmp_path):
     assert r.returncode == 1, r.stderr
     for i in range(2):
         assert f"shard {i}/2 failed (exit 1)" in r.stderr
-    assert "cannot read the MuJoCo model" in r.stderr  # tangent's stderr
+    assert "/no/such.xml: not found" in r.stderr  # tangent's stderr
     assert re.search(r"command: cd \S+ && \S+ eval air-hockey .*--scene /no/such.xml .*--shard 0/2 --no-report",
                      r.stderr), r.stderr  # the command to replay
     assert "no report written" in r.stderr
