@@ -95,7 +95,8 @@ Result<ReportFiles> writeReport(const std::string& folder) {
   };
   // per task: condition -> checkpoint -> metrics, for the plots
   std::map<std::string, std::map<std::string, std::map<std::string, std::map<std::string, double>>>> plotted;
-  for (const auto& [key, g] : groups) {
+  for (const auto& group : groups) {
+    const Group& g = group.second;  // not a structured binding: C++17 lambdas cannot capture those (clang)
     const double n = static_cast<double>(g.episodes.size());
     auto mean = [&](const std::string& col) {
       double s = 0;
@@ -224,7 +225,9 @@ Result<ReportFiles> writeReport(const std::string& folder) {
   out.summary_csv = (fs::path(folder) / "summary.csv").string();
 
   fs::create_directories(fs::path(folder) / "plots", ec);
-  for (const auto& [task, by_condition] : plotted) {
+  for (const auto& per_task : plotted) {
+    const std::string& task = per_task.first;
+    const auto& by_condition = per_task.second;  // named, not bound: the chart lambda captures it (C++17)
     std::set<std::string> checkpoints;
     for (const auto& [cond, by_ck] : by_condition)
       for (const auto& [ck, _] : by_ck) checkpoints.insert(ck);
