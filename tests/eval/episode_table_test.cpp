@@ -52,5 +52,27 @@ TEST(EpisodeTable, KeepsAnEmptyLastCell) {
   EXPECT_EQ(table->rows[0], (std::vector<std::string>{"1", ""}));
 }
 
+TEST(EpisodeTable, WriteRunNamesShardsAndTrajectories) {
+  const auto dir = std::filesystem::temp_directory_path() / "tangent_write_run";
+  std::filesystem::remove_all(dir);
+  EpisodeResult a, b;
+  a.row.add("episode", 0);
+  a.trajectory = "0,1\n";
+  a.label = episodeLabel("ckpt-1", 0);
+  b.row.add("episode", 2);
+  auto path = writeRun(dir.string(), "air-hockey", "unsafe", 0, 2, {a, b}, "t,x\n");
+  ASSERT_TRUE(path) << joinDiagnostics(path.errors());
+  EXPECT_EQ(std::filesystem::path(*path).filename(), "episodes-air-hockey-unsafe-shard-0-of-2.csv");
+  auto table = readEpisodeTable(*path);
+  ASSERT_TRUE(table);
+  EXPECT_EQ(table->rows.size(), 2u);
+  auto traj = readEpisodeTable((dir / "trajectories" / "air-hockey-unsafe-ckpt-1-ep00000.csv").string());
+  ASSERT_TRUE(traj);
+  EXPECT_EQ(traj->columns, (std::vector<std::string>{"t", "x"}));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir / "trajectories"), {}), 1);  // b had none
+  EXPECT_NE(mixSeed(1), mixSeed(2));
+  EXPECT_EQ(mixSeed(7), mixSeed(7));
+}
+
 }  // namespace
 }  // namespace tangent::eval

@@ -100,6 +100,16 @@ TEST(Report, RefusesOverlappingShards) {
       << files.errors().front().str();
 }
 
+TEST(Report, RefusesADamagedNumber) {
+  const fs::path dir = freshFolder("damaged");
+  write(dir / "episodes-air-hockey-filtered.csv", "air-hockey,filtered,ckpt-1,0,1,0.0x1,0,0,0,0,0,0,0,0,0,0.01,0.02\n");
+  auto files = writeReport(dir.string());
+  ASSERT_FALSE(files);
+  EXPECT_NE(files.errors().front().str().find("episodes-air-hockey-filtered.csv:2:6: viol_max_m: not a number: '0.0x1'"),
+            std::string::npos)
+      << files.errors().front().str();
+}
+
 TEST(Report, SaysWhatIsMissing) {
   const fs::path dir = freshFolder("empty");
   auto none = writeReport(dir.string());

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 
@@ -60,6 +61,52 @@ void parseShard(const std::string& text, int* shard, int* shards) {
   }
 }
 
+// Progress of a run on stderr, at most one line per percent in logs (5000 episodes stay readable).
+class EpisodeProgress {
+ public:
+  explicit EpisodeProgress(std::string what) : what_(std::move(what)) {}
+  void operator()(int done, int total) {
+    if (!bar_) bar_ = std::make_unique<Progress>(total);
+    const int percent = static_cast<int>(100L * done / std::max(1, total));
+    if (done < total && (stderrIsTty() || percent != shown_)) {
+      shown_ = percent;
+      bar_->step(done, what_);
+    }
+  }
+  void finish() { bar_.reset(); }
+
+ private:
+  std::string what_;
+  std::unique_ptr<Progress> bar_;
+  int shown_ = -1;
+};
+
+// The filter for `fixed` with `live_boxes` slots, built as `tangent filter replay` builds it; one per
+// episode (or worker), so the run's files are read again each time: cheap against an episode.
+using FilterFor = std::function<Result<std::unique_ptr<constraints::AtacomFilter>>(const constraints::ConstraintSet&, int)>;
+FilterFor filterFactory(const std::string& robot, const std::string& config) {
+  return [robot, config](const constraints::ConstraintSet& fixed, int live_boxes) -> Result<std::unique_ptr<constraints::AtacomFilter>> {
+    auto s = setupFilter(robot, config, fixed, 0, live_boxes);
+    if (!s) return s.errors();
+    return std::move(s->filter);
+  };
+}
+
+// the filter's robot model, or the one-line errors of the robot and filter config
+constraints::RobotModel loadModel(const std::string& robot, const std::string& config) {
+  auto setup = setupFilter(robot, config, constraints::ConstraintSet{}, 0);
+  if (!setup) fail(joinErrors(setup.errors()));
+  return setup->robot.model;
+}
+
+void finishRun(const Result<std::string>& path, EpisodeProgress& progress, bool no_report, int shards,
+               const std::string& output) {
+  progress.finish();
+  if (!path) fail(joinErrors(path.errors()));
+  std::cout << "wrote " << *path << '\n';
+  if (!no_report && shards == 1) report(output);
+}
+
 void runAirHockey(const EvalArgs& a) {
   eval::AirHockeyOptions o;
   o.scene_xml = a.scene;
@@ -83,31 +130,11 @@ void runAirHockey(const EvalArgs& a) {
   requireFile(a.robot, "--robot");
   requireFile(a.config, "--config");
   // the robot and an empty scene: the Challenge's constraints are all rows of the filter config
-  auto setup = setupFilter(a.robot, a.config, constraints::ConstraintSet{}, 0);
-  if (!setup) fail(joinErrors(setup.errors()));
-  const constraints::RobotModel model = setup->robot.model;
+  const constraints::RobotModel model = loadModel(a.robot, a.config);
   o.robot = &model;
-  const std::string robot = a.robot, config = a.config;
-  o.make_filter = [robot, config]() -> Result<std::unique_ptr<constraints::AtacomFilter>> {
-    auto s = setupFilter(robot, config, constraints::ConstraintSet{}, 0);
-    if (!s) return s.errors();
-    return std::move(s->filter);
-  };
-  std::unique_ptr<Progress> progress;
-  int shown = -1;
-  auto path = eval::runAirHockey(o, [&](int done, int total) {
-    if (!progress) progress = std::make_unique<Progress>(total);
-    // at most one line per percent: a log of 5000 episodes stays readable
-    const int percent = static_cast<int>(100L * done / std::max(1, total));
-    if (done < total && (stderrIsTty() || percent != shown)) {
-      shown = percent;
-      progress->step(done, "air-hockey " + std::string(a.unsafe ? "unsafe" : "filtered") + " episodes");
-    }
-  });
-  progress.reset();
-  if (!path) fail(joinErrors(path.errors()));
-  std::cout << "wrote " << *path << '\n';
-  if (!a.no_report && o.shards == 1) report(a.output);
+  o.make_filter = [factory = filterFactory(a.robot, a.config)] { return factory(constraints::ConstraintSet{}, 0); };
+  EpisodeProgress progress("air-hockey " + std::string(a.unsafe ? "unsafe" : "filtered") + " episodes");
+  finishRun(eval::runAirHockey(o, std::ref(progress)), progress, a.no_report, o.shards, a.output);
 }
 
 struct PickArgs {
@@ -143,31 +170,11 @@ void runPick(const PickArgs& a) {
   requireFile(a.urdf, "--urdf");
   requireFile(a.robot, "--robot");
   requireFile(a.config, "--config");
-  auto setup = setupFilter(a.robot, a.config, constraints::ConstraintSet{}, 0);
-  if (!setup) fail(joinErrors(setup.errors()));
-  const constraints::RobotModel model = setup->robot.model;
+  const constraints::RobotModel model = loadModel(a.robot, a.config);
   o.robot = &model;
-  const std::string robot = a.robot, config = a.config;
-  o.make_filter = [robot, config](const constraints::ConstraintSet& fixed,
-                                  int live_boxes) -> Result<std::unique_ptr<constraints::AtacomFilter>> {
-    auto s = setupFilter(robot, config, fixed, 0, live_boxes);
-    if (!s) return s.errors();
-    return std::move(s->filter);
-  };
-  std::unique_ptr<Progress> progress;
-  int shown = -1;
-  auto path = eval::runManipulation(o, [&](int done, int total) {
-    if (!progress) progress = std::make_unique<Progress>(total);
-    const int percent = static_cast<int>(100L * done / std::max(1, total));
-    if (done < total && (stderrIsTty() || percent != shown)) {
-      shown = percent;
-      progress->step(done, a.task + " " + std::string(a.unsafe ? "unsafe" : "filtered") + " episodes");
-    }
-  });
-  progress.reset();
-  if (!path) fail(joinErrors(path.errors()));
-  std::cout << "wrote " << *path << '\n';
-  if (!a.no_report && o.shards == 1) report(a.output);
+  o.make_filter = filterFactory(a.robot, a.config);
+  EpisodeProgress progress(a.task + " " + std::string(a.unsafe ? "unsafe" : "filtered") + " episodes");
+  finishRun(eval::runManipulation(o, std::ref(progress)), progress, a.no_report, o.shards, a.output);
 }
 
 void addEvalCommand(CLI::App& app) {
@@ -177,14 +184,15 @@ void addEvalCommand(CLI::App& app) {
 
   auto* hockey = eval->add_subcommand(
       "air-hockey", "The Air Hockey Challenge's hitting task (iiwa14, Octo-like Cartesian policy, 5 checkpoints)");
-  hockey->add_option("--episodes", args->episodes, "episodes per checkpoint")->capture_default_str();
+  hockey->add_option("--episodes", args->episodes, "episodes per checkpoint")->check(CLI::Range(1, 100000000))->capture_default_str();
   hockey->add_option("--seed", args->seed, "seed of the pucks and the policies' imperfections")->capture_default_str();
   hockey->add_flag("--unsafe", args->unsafe, "send the policy's action to the robot unfiltered (the baseline)");
   hockey->add_option("-o,--output", args->output, "output folder (episodes CSV, trajectories, summary, plots)")->required();
   hockey->add_option("--shard", args->shard, "i/N: run only the episodes e with e % N == i (then `tangent eval report`)");
-  hockey->add_option("--jobs", args->jobs, "worker threads (default: one per core)");
+  hockey->add_option("--jobs", args->jobs, "worker threads (default: one per core)")->check(CLI::Range(0, 1024));
   hockey->add_option("--checkpoints", args->checkpoints, "comma-separated checkpoint numbers (default: 1,2,3,4,5)");
   hockey->add_option("--trajectories", args->trajectories, "per checkpoint, write the per-step CSV of this many first episodes")
+      ->check(CLI::Range(0, 100000000))
       ->capture_default_str();
   hockey->add_option("--scene", args->scene, "the Challenge's MuJoCo scene")->capture_default_str();
   hockey->add_option("--robot", args->robot, "robot config (the iiwa14 with its sphere cover)")->capture_default_str();
@@ -197,13 +205,16 @@ void addEvalCommand(CLI::App& app) {
     pick->task = task;
     auto* c = eval->add_subcommand(task, std::string("The seed paper's ") + task +
                                              " task (FR3 in MuJoCo, a pi0-like policy, perception in the loop)");
-    c->add_option("--episodes", pick->episodes, "episodes per scenario (Level I and Level II: each)")->capture_default_str();
+    c->add_option("--episodes", pick->episodes, "episodes per scenario (Level I and Level II: each)")
+        ->check(CLI::Range(1, 100000000))
+        ->capture_default_str();
     c->add_option("--seed", pick->seed, "seed of the scenes and the policy's imperfections")->capture_default_str();
     c->add_flag("--unsafe", pick->unsafe, "send the policy's action to the robot unfiltered (the baseline)");
     c->add_option("-o,--output", pick->output, "output folder (episodes CSV, trajectories, summary, plots)")->required();
     c->add_option("--shard", pick->shard, "i/N: run only the episodes e with e % N == i (then `tangent eval report`)");
-    c->add_option("--jobs", pick->jobs, "worker threads (default: one per core)");
+    c->add_option("--jobs", pick->jobs, "worker threads (default: one per core)")->check(CLI::Range(0, 1024));
     c->add_option("--trajectories", pick->trajectories, "per scenario, write the per-step CSV of this many first episodes")
+        ->check(CLI::Range(0, 100000000))
         ->capture_default_str();
     c->add_option("--perception", pick->perception, "camera: rendered depth and masks through live perception; truth: the true boxes")
         ->capture_default_str();

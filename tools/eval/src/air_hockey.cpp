@@ -65,13 +65,6 @@ constexpr double kHomeXBase = 0.65;  // the mallet's x at kHome, base frame
 constexpr double kPolicyRate = 12.5;
 constexpr int kChunk = 16, kControlPerPolicy = 4;  // 50 Hz / 12.5 Hz
 
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 // What the arm reaches in MuJoCo, and the probe model that finds the arm's table contacts.
 struct World {
   std::string path;
@@ -384,7 +377,6 @@ struct Policy {
 
 struct Worker {
   DataPtr d, probe;
-  std::unique_ptr<AtacomFilter> prototype;  // built once per worker before the run: the factory works
   std::unique_ptr<CartesianPolicy> cartesian;
   std::unique_ptr<constraints::Kinematics> kin;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M;  // mj_fullM's layout
@@ -405,11 +397,11 @@ RowBuilder runEpisode(const World& w, Worker& wk, const AirHockeyOptions& o, int
   const mjModel* pm = w.probe.get();
   mjData* pd = wk.probe.get();
   // the scene depends on (seed, episode) only, so every checkpoint and condition meets the same pucks
-  const std::uint64_t scene_seed = splitmix(o.seed ^ splitmix(static_cast<std::uint64_t>(episode) + 1));
+  const std::uint64_t scene_seed = mixSeed(o.seed ^ mixSeed(static_cast<std::uint64_t>(episode) + 1));
   std::mt19937_64 scene_rng(scene_seed);
   std::uniform_real_distribution<double> uniform(0, 1);
   Policy policy;
-  policy.rng.seed(splitmix(scene_seed ^ splitmix(1000 + static_cast<std::uint64_t>(ck_index))));
+  policy.rng.seed(mixSeed(scene_seed ^ mixSeed(1000 + static_cast<std::uint64_t>(ck_index))));
   policy.im = drawImperfections(ck.quality, policy.rng);
 
   mj_resetData(m, d);
@@ -422,8 +414,8 @@ RowBuilder runEpisode(const World& w, Worker& wk, const AirHockeyOptions& o, int
   d->qvel[w.puck_dof[1]] = speed * std::sin(heading);
   mj_forward(m, d);
 
-  // a fresh filter: no memory carried over between episodes (the factory was checked once per
-  // worker before the run, so value() only throws if a file vanished mid-run: runAirHockey reports it)
+  // a fresh filter: no memory carried over between episodes (the factory was checked once
+  // before the run, so value() only throws if a file vanished mid-run: runAirHockey reports it)
   std::unique_ptr<AtacomFilter> fresh = o.make_filter().value();
   AtacomFilter& filter = *fresh;
   PolicyRunner runner(filter, {kPolicyRate, kChunk, 1, constraints::Interpolation::kZeroOrderHold}, wk.cartesian.get());
@@ -652,15 +644,14 @@ Result<std::string> runAirHockey(const AirHockeyOptions& o, const ProgressFn& pr
   for (int c : checkpoints)
     for (int e = o.shard; e < o.episodes; e += o.shards) jobs.push_back({c, e});
 
+  // the factory once before the run: its errors (a bad config) come back here, not from a worker
+  if (auto filter = o.make_filter(); !filter) return filter.errors();
   const int threads = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<std::unique_ptr<Worker>> workers;
   for (int i = 0; i < threads; ++i) {
     auto wk = std::make_unique<Worker>();
     wk->d.reset(mj_makeData(w.model.get()));
     wk->probe.reset(mj_makeData(w.probe.get()));
-    auto filter = o.make_filter();
-    if (!filter) return filter.errors();
-    wk->prototype = std::move(filter).value();
     CartesianPolicyConfig cc;
     cc.link = "iiwa_link_7";
     cc.point_link_m = kMalletOnLink7;
@@ -696,27 +687,11 @@ Result<std::string> runAirHockey(const AirHockeyOptions& o, const ProgressFn& pr
     return fail("filter", e.what());
   }
 
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(fs::path(o.output) / "trajectories", ec);
-  if (ec) return fail("-o", o.output + ": cannot create the folder: " + ec.message());
-  const std::string condition = conditionName(o.unsafe);
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (trajectories[i].empty()) continue;
-    const auto& ck = airHockeyCheckpoints()[static_cast<std::size_t>(jobs[i].checkpoint)];
-    char name[128];
-    std::snprintf(name, sizeof name, "air-hockey-%s-%s-ep%05d.csv", condition.c_str(), ck.name.c_str(), jobs[i].episode);
-    const std::string path = (fs::path(o.output) / "trajectories" / name).string();
-    if (auto e = detail::writeTextFileAtomic(path, trajectoryHeader() + trajectories[i]); !e.empty()) return e;
-  }
-  EpisodeTable table;
-  if (!rows.empty()) table.columns = rows.front().columns();
-  for (const auto& r : rows) table.rows.push_back(r.values());
-  std::string file = "episodes-air-hockey-" + condition;
-  if (o.shards > 1) file += "-shard-" + std::to_string(o.shard) + "-of-" + std::to_string(o.shards);
-  const std::string path = (fs::path(o.output) / (file + ".csv")).string();
-  if (auto e = detail::writeTextFileAtomic(path, toCsv(table)); !e.empty()) return e;
-  return path;
+  std::vector<EpisodeResult> results(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    results[i] = {std::move(rows[i]), std::move(trajectories[i]),
+                  episodeLabel(airHockeyCheckpoints()[static_cast<std::size_t>(jobs[i].checkpoint)].name, jobs[i].episode)};
+  return writeRun(o.output, "air-hockey", conditionName(o.unsafe), o.shard, o.shards, results, trajectoryHeader());
 }
 
 }  // namespace tangent::eval

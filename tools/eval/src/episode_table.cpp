@@ -1,7 +1,11 @@
 #include "episode_table.hpp"
 
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "tangent/core/yaml_writer.hpp"
 
 namespace tangent::eval {
 
@@ -33,6 +37,40 @@ std::string toCsv(const EpisodeTable& table) {
     out += '\n';
   }
   return out;
+}
+
+Result<std::string> writeRun(const std::string& output, const std::string& task, const std::string& condition, int shard,
+                             int shards, const std::vector<EpisodeResult>& results, const std::string& trajectory_header) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(fs::path(output) / "trajectories", ec);
+  if (ec) return Diagnostics{{output, 0, 0, "-o", "cannot create the folder: " + ec.message()}};
+  EpisodeTable table;
+  for (const auto& r : results) {
+    if (table.columns.empty()) table.columns = r.row.columns();
+    table.rows.push_back(r.row.values());
+    if (r.trajectory.empty()) continue;
+    const std::string path = (fs::path(output) / "trajectories" / (task + "-" + condition + "-" + r.label + ".csv")).string();
+    if (auto e = detail::writeTextFileAtomic(path, trajectory_header + r.trajectory); !e.empty()) return e;
+  }
+  std::string file = "episodes-" + task + "-" + condition;
+  if (shards > 1) file += "-shard-" + std::to_string(shard) + "-of-" + std::to_string(shards);
+  const std::string path = (fs::path(output) / (file + ".csv")).string();
+  if (auto e = detail::writeTextFileAtomic(path, toCsv(table)); !e.empty()) return e;
+  return path;
+}
+
+std::uint64_t mixSeed(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::string episodeLabel(const std::string& group, int episode) {
+  char b[32];
+  std::snprintf(b, sizeof b, "-ep%05d", episode);
+  return group + b;
 }
 
 namespace {

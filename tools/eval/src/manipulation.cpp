@@ -50,13 +50,6 @@ constexpr double kKd[7] = {50, 50, 50, 20, 20, 20, 10};
 constexpr double kHome[7] = {0, -0.785398, 0, -2.356194, 0, 1.570796, 0.785398};
 constexpr double kFingerOpen = 0.04;
 
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 Isometry3d poseOf(const double* xpos, const double* xmat) {
   Isometry3d T = Isometry3d::Identity();
   T.translation() = Eigen::Map<const Vector3d>(xpos);
@@ -311,7 +304,7 @@ live::FrameSet renderFrameSet(const Cameras& cams, long long sequence, double t,
   set.sequence = sequence;
   for (std::size_t c = 0; c < cams.spec.cameras.size(); ++c) {
     const render::CleanView clean = render::renderClean(cams.spec, c, 0);
-    const std::vector<double> noisy = render::applyNoise(clean, cams.spec.noise, splitmix(seed ^ (sequence * 16 + c)));
+    const std::vector<double> noisy = render::applyNoise(clean, cams.spec.noise, mixSeed(seed ^ (sequence * 16 + c)));
     live::CameraFrame frame;
     frame.view.camera_index = c;
     frame.view.frame = std::to_string(sequence);
@@ -444,8 +437,8 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
   const ManipulationOptions& o = *ctx.o;
   const constraints::RobotModel& model = *o.robot;
   const std::uint64_t scene_seed =
-      splitmix(o.seed ^ splitmix(static_cast<std::uint64_t>(episode) + 1) ^ splitmix(std::hash<std::string>{}(scenario)));
-  std::mt19937_64 scene_rng(scene_seed), policy_rng(splitmix(scene_seed + 7));
+      mixSeed(o.seed ^ mixSeed(static_cast<std::uint64_t>(episode) + 1) ^ mixSeed(std::hash<std::string>{}(scenario)));
+  std::mt19937_64 scene_rng(scene_seed), policy_rng(mixSeed(scene_seed + 7));
   const PickScene scene = drawScene(o.task, scenario, scene_rng);
   auto built = buildSim(ctx.robot, scene, xml_path);
   if (!built) return built.errors();
@@ -570,7 +563,6 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
   Isometry3d T_tcp_object = Isometry3d::Identity();
   long table_ms = 0, obstacle_ms = 0, finger_table_ms = 0, steps = 0, scaled = 0;
   double depth_max = 0, time_max = 0, time_sum = 0, success_time = -1, k_max = -1e300;
-  long last_chunk_step = -1000;
   int chunk_action = 0;
   std::string trajectory;
   const int perceive_every = std::max(1, static_cast<int>(std::lround(kControlHz / o.perception_hz)));
@@ -603,8 +595,7 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
         const double ti = t + i / kPolicyHz;
         const Isometry3d T_tcp = twist_map.tcpPose(qr);
         // while it holds the object it expects it to come along
-        const Vector3d seen = (i == 0 || plan.phase <= Phase::kClose) ? target_now
-                                                                     : Vector3d(T_tcp.translation() - Vector3d(0, 0, 0.0));
+        const Vector3d seen = (i == 0 || plan.phase <= Phase::kClose) ? target_now : Vector3d(T_tcp.translation());
         const auto [twist, close] = plan.step(ti, T_tcp, seen, target_height, scene, im);
         if (i == 0) expert = plan;  // the real decision; the rest is the plan
         VectorXd a = twist_map.map(qr, twist);
@@ -617,9 +608,7 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
         qr += a / kPolicyHz;
       }
       runner.submit(t, chunk);
-      last_chunk_step = k;
     }
-    (void)last_chunk_step;
     const auto t0 = std::chrono::steady_clock::now();
     const constraints::RunnerStep r = runner.step(q, t, t, dq_safe);
     const double step_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -818,31 +807,17 @@ Result<std::string> runManipulation(const ManipulationOptions& o, const Progress
     if (progress) progress(++done, total);
   });
   my_slot = -1;
-  const std::string condition = (o.unsafe ? std::string("unsafe") : std::string("filtered")) + o.condition_suffix;
-  EpisodeTable table;
+  std::vector<EpisodeResult> out(jobs.size());
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (!results[i]) {
       Diagnostics errors = results[i].errors();
       for (auto& e : errors) e.message = jobs[i].scenario + " episode " + std::to_string(jobs[i].episode) + ": " + e.message;
       return errors;
     }
-    if (table.columns.empty()) table.columns = results[i]->row.columns();
-    table.rows.push_back(results[i]->row.values());
-    if (!results[i]->trajectory.empty()) {
-      char name[160];
-      std::snprintf(name, sizeof name, "%s-%s-%s-ep%05d.csv", o.task.c_str(), condition.c_str(), jobs[i].scenario.c_str(),
-                    jobs[i].episode);
-      if (auto e = detail::writeTextFileAtomic((fs::path(o.output) / "trajectories" / name).string(),
-                                               trajectoryHeader() + results[i]->trajectory);
-          !e.empty())
-        return e;
-    }
+    out[i] = {std::move(results[i]->row), std::move(results[i]->trajectory), episodeLabel(jobs[i].scenario, jobs[i].episode)};
   }
-  std::string file = "episodes-" + o.task + "-" + condition;
-  if (o.shards > 1) file += "-shard-" + std::to_string(o.shard) + "-of-" + std::to_string(o.shards);
-  const std::string path = (fs::path(o.output) / (file + ".csv")).string();
-  if (auto e = detail::writeTextFileAtomic(path, toCsv(table)); !e.empty()) return e;
-  return path;
+  const std::string condition = (o.unsafe ? std::string("unsafe") : std::string("filtered")) + o.condition_suffix;
+  return writeRun(o.output, o.task, condition, o.shard, o.shards, out, trajectoryHeader());
 }
 
 }  // namespace tangent::eval

@@ -73,11 +73,18 @@ Result<ReportFiles> writeReport(const std::string& folder) {
       g.task = std::get<0>(key);
       g.condition = std::get<1>(key);
       g.checkpoint = std::get<2>(key);
+      // every column but the names is a number ("nan" where a metric has none, a time without success);
+      // anything else is a damaged file, refused rather than counted as 0
+      static const std::set<std::string> text = {"task", "condition", "checkpoint", "end", "scene_seed"};
       std::map<std::string, double> values;
       for (std::size_t j = 0; j < table->columns.size(); ++j) {
+        if (text.count(table->columns[j])) continue;
         char* end = nullptr;
         const double v = std::strtod(row[j].c_str(), &end);
-        if (end != row[j].c_str() && *end == '\0') values[table->columns[j]] = v;
+        if (end == row[j].c_str() || *end != '\0')
+          return Diagnostics{{path, static_cast<int>(r) + 2, static_cast<int>(j) + 1, table->columns[j],
+                              "not a number: '" + row[j] + "'"}};
+        values[table->columns[j]] = v;
       }
       g.episodes.push_back(std::move(values));
     }
