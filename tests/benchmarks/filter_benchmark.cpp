@@ -34,7 +34,7 @@ Problem& problem(const std::string& name) {
   RowSetOptions rows = file.rows;
   if (pick) {
     scene = tableWithBoxes(rng, 4);
-    rows.scene_links = *p.robot.config.scene_links;
+    if (rows.scene_links.empty()) rows.scene_links = *p.robot.config.scene_links;  // the file's own first, as setupFilter
   }
   auto set = RowSet::build(p.robot.model, p.robot.cover, scene, rows).value();
   for (int i = 0; i < 64; ++i) {

@@ -145,7 +145,7 @@ struct LiveFilter {
     ConstraintSet scene;
     scene.planes.push_back({"table", Eigen::Vector3d::UnitZ(), 0.0});
     RowSetOptions rows = file.rows;
-    rows.scene_links = *robot.config.scene_links;
+    if (rows.scene_links.empty()) rows.scene_links = *robot.config.scene_links;  // the file's own first, as setupFilter
     rows.live_boxes = 6;
     return AtacomFilter::create(RowSet::build(robot.model, robot.cover, scene, rows).value(),
                                 makeConfig(file, robot.model)).value();
