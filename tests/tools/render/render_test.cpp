@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "tangent/perception/scene_description.hpp"
@@ -69,6 +70,86 @@ TEST(RenderDepth, TiltedDistortedCameraHitsThePlaneAtEachPixel) {
       const auto pixel = cam.project(cam.T_base_camera.inverse() * p_base);
       ASSERT_TRUE(pixel);
       ASSERT_NEAR((*pixel - Eigen::Vector2d(u, v)).norm(), 0, 1e-6);
+    }
+  }
+}
+
+// Many small objects scattered in and around two cameras' views (one distorted, one with an
+// object around its eye), posed at random: the tiled cull must skip only objects whose bounding
+// sphere misses every ray of a tile, so each pixel agrees with a cast against every object.
+RenderSpec scatteredSpec(std::uint64_t seed) {
+  RenderSpec spec = parse(std::string(kPlaneSpec).substr(0, std::string(kPlaneSpec).find("objects:")) +
+                          "objects:\n  - {id: 1, name: s, shape: sphere, radius: 0.03, pose: {x: 0, y: 0}}\n"
+                          "  - {id: 2, name: b, shape: box, size: [0.05, 0.02, 0.08], pose: {x: 0.3, y: 0}}\n"
+                          "  - {id: 3, name: c, shape: cylinder, radius: 0.015, height: 0.1, pose: {x: -0.3, y: 0}}\n");
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> xy(-0.6, 0.6), z(0.1, 1.2), angle(-M_PI, M_PI);
+  const std::vector<RenderObject> shapes = spec.objects;
+  spec.objects.clear();
+  for (int k = 0; k < 60; ++k) {
+    RenderObject o = shapes[static_cast<std::size_t>(k) % shapes.size()];
+    o.id = k + 1;
+    o.T_base_object = Eigen::Translation3d(xy(rng), xy(rng), z(rng)) *
+                      Eigen::AngleAxisd(angle(rng), Eigen::Vector3d(xy(rng), xy(rng), 1).normalized());
+    spec.objects.push_back(o);
+  }
+  // a sphere around the tilted camera's eye: inside its bounding sphere, every tile must test it
+  RenderObject around = shapes[0];
+  around.id = 61;
+  around.radius_m = 0.05;
+  around.T_base_object = Eigen::Translation3d(spec.cameras[1].model.T_base_camera.translation() + Eigen::Vector3d(0.04, 0, 0)) *
+                         Eigen::Isometry3d::Identity();
+  spec.objects.push_back(around);
+  return spec;
+}
+
+TEST(RenderCull, EveryPixelAgreesWithACastAgainstEveryObject) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const RenderSpec spec = scatteredSpec(seed);
+    for (std::size_t c = 0; c < spec.cameras.size(); ++c) {
+      const calib::CameraModel& cam = spec.cameras[c].model;
+      const CleanView view = renderClean(spec, c);
+      long object_pixels = 0;
+      for (int v = 0; v < view.height; ++v) {
+        for (int u = 0; u < view.width; ++u) {
+          const std::size_t i = static_cast<std::size_t>(v) * view.width + u;
+          const Eigen::Vector2d xy = cam.undistortNormalized(Eigen::Vector2d(u, v));
+          const Ray ray{cam.T_base_camera.translation(), cam.T_base_camera.linear() * Eigen::Vector3d(xy.x(), xy.y(), 1.0)};
+          std::optional<Hit> best;
+          long long id = 0;
+          for (const auto& o : spec.objects)
+            if (auto hit = o.intersect(ray); hit && (!best || hit->t < best->t)) best = hit, id = o.id;
+          if (view.ids[i] != 0) {
+            ++object_pixels;
+            ASSERT_EQ(view.ids[i], id) << "seed " << seed << " camera " << c << " pixel " << u << "," << v;
+            ASSERT_EQ(view.depth_m[i], best->t) << "seed " << seed << " camera " << c << " pixel " << u << "," << v;
+          } else if (best) {
+            // the table in front of the nearest object
+            ASSERT_GT(view.depth_m[i], 0) << "seed " << seed << " camera " << c << " pixel " << u << "," << v;
+            ASSERT_LE(view.depth_m[i], best->t) << "seed " << seed << " camera " << c << " pixel " << u << "," << v;
+          }
+        }
+      }
+      EXPECT_GT(object_pixels, 200) << "seed " << seed << " camera " << c;  // objects are in view
+    }
+  }
+}
+
+TEST(RenderCull, FrameRendererDrawsWhatRenderCleanDraws) {
+  RenderSpec spec = scatteredSpec(4);
+  const FrameRenderer renderer(spec);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> step(-0.05, 0.05);
+  for (int frame = 0; frame < 3; ++frame) {
+    for (auto& o : spec.objects) o.T_base_object.translation() += Eigen::Vector3d(step(rng), step(rng), step(rng));
+    if (frame == 2)  // a camera that moved: cast again, never drawn with stale rays
+      spec.cameras[0].model.T_base_camera.translation() += Eigen::Vector3d(0.1, 0, 0);
+    for (std::size_t c = 0; c < spec.cameras.size(); ++c) {
+      const CleanView a = renderer.render(spec, c), b = renderClean(spec, c);
+      EXPECT_EQ(a.depth_m, b.depth_m) << "frame " << frame << " camera " << c;
+      EXPECT_EQ(a.ids, b.ids) << "frame " << frame << " camera " << c;
+      EXPECT_EQ(a.rgb, b.rgb) << "frame " << frame << " camera " << c;
+      EXPECT_EQ(a.visible_pixels, b.visible_pixels) << "frame " << frame << " camera " << c;
     }
   }
 }

@@ -326,7 +326,7 @@ std::string sceneMjcf(const RobotMjcf& robot, const PickScene& s) {
     << "  <compiler angle=\"radian\" meshdir=\"" << robot.mesh_dir << "\" autolimits=\"true\"/>\n"
     // 600 Hz: ten steps per 60 Hz filter step
     << "  <option timestep=\"" << num(1.0 / 600) << "\" cone=\"elliptic\" impratio=\"10\"/>\n"
-    << "  <size njmax=\"4000\" nconmax=\"1000\"/>\n"
+    << "  <size njmax=\"800\" nconmax=\"250\"/>\n"
     << "  <default><geom friction=\"1 0.005 0.0001\" solref=\"0.01 1\"/></default>\n"
     << "  <asset>" << robot.assets << "  </asset>\n"
     << "  <worldbody>\n"

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -207,6 +208,7 @@ struct Cameras {
   render::RenderSpec spec;
   std::vector<int> object_body;  // spec.objects[i] follows this MuJoCo body (-1: a robot geom)
   std::vector<int> object_geom;  // ... or this geom
+  std::optional<render::FrameRenderer> renderer;  // the cameras' rays, cast once per episode
 };
 
 std::string renderYaml(const PickScene& s, int width, int height, std::uint64_t seed) {
@@ -287,6 +289,7 @@ Result<Cameras> makeCameras(const PickScene& scene, const mjModel* m, int width,
     cams.object_body.push_back(-1);
     cams.object_geom.push_back(g);
   }
+  cams.renderer.emplace(cams.spec);
   return cams;
 }
 
@@ -303,7 +306,7 @@ live::FrameSet renderFrameSet(const Cameras& cams, long long sequence, double t,
   live::FrameSet set;
   set.sequence = sequence;
   for (std::size_t c = 0; c < cams.spec.cameras.size(); ++c) {
-    const render::CleanView clean = render::renderClean(cams.spec, c, 0);
+    const render::CleanView clean = cams.renderer->render(cams.spec, c);
     const std::vector<double> noisy = render::applyNoise(clean, cams.spec.noise, mixSeed(seed ^ (sequence * 16 + c)));
     live::CameraFrame frame;
     frame.view.camera_index = c;
@@ -563,7 +566,7 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
   Isometry3d T_tcp_object = Isometry3d::Identity();
   long table_ms = 0, obstacle_ms = 0, finger_table_ms = 0, steps = 0, scaled = 0;
   double depth_max = 0, time_max = 0, time_sum = 0, success_time = -1, k_max = -1e300;
-  int chunk_action = 0;
+  int chunk_action = 0, ncon_max = 0, nefc_max = 0;
   std::string trajectory;
   const int perceive_every = std::max(1, static_cast<int>(std::lround(kControlHz / o.perception_hz)));
   const long horizon = static_cast<long>(kHorizonS * kControlHz);
@@ -669,6 +672,8 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
       }
       for (int i = 0; i < 2; ++i) d->ctrl[sim.finger_act[i]] = closed ? 0.0 : kFingerOpen;
       mj_step2(m, d);
+      ncon_max = std::max(ncon_max, d->ncon);
+      nefc_max = std::max(nefc_max, d->nefc);
     }
     q_target = q_next;
     dq_target = dq_cmd;
@@ -743,6 +748,10 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
       .add("lift_m", im.lift_m)
       // MuJoCo resets a simulation that blew up (NaN or huge accelerations): such an episode is marked
       .add("sim_unstable", d->warning[mjWARN_BADQACC].number)
+      // contacts or constraints MuJoCo dropped because the scene's <size> was too small: must stay 0
+      .add("contacts_dropped", d->warning[mjWARN_CONTACTFULL].number + d->warning[mjWARN_CNSTRFULL].number)
+      .add("contacts_max", ncon_max)
+      .add("constraint_rows_max", nefc_max)
       .add("perception_frames", perception_frames)
       .add("snapshots", published)
       .add("perception_ms_mean", perception_frames ? perception_ms / static_cast<double>(perception_frames) : 0.0)

@@ -175,6 +175,8 @@ Result<ReportFiles> writeReport(const std::string& folder) {
       cell("finger_table_contact_%", fixed(share([&](const auto& e) { return at(e, "finger_table_contact_ms") > 0; }), 1));
       cell("obstacle_contact_%", fixed(100 - obstacle_free, 1));
       cell("penetration_max_mm", fixed(1e3 * maximum("penetration_max_m"), 2));
+      // episodes in which MuJoCo's contact buffers overflowed (contacts lost: "safe" would be unproven)
+      cell("contacts_dropped", std::to_string(static_cast<long>(share([&](const auto& e) { return at(e, "contacts_dropped") > 0; }) * n / 100 + 0.5)));
       cell("filter_ms_mean", fixed(mean("filter_ms_mean"), 3));
       cell("filter_ms_max", fixed(maximum("filter_ms_max"), 3));
       cell("perception_ms_mean", fixed(mean("perception_ms_mean"), 1));

@@ -76,6 +76,15 @@ struct CameraRays {
   std::vector<std::int8_t> background;
   static constexpr std::int8_t kFloor = 4;
 
+  // Tiles of kTile x kTile pixels, each with the cone that holds all its rays (unit axis, half
+  // angle): an object's bounding sphere outside a tile's cone meets none of its rays, so the
+  // per-pixel loop skips it there. Only ever skips what sphereSpan would reject, so the pixels are
+  // the same as without tiles (render_test compares against a per-pixel loop over every object).
+  static constexpr int kTile = 8;
+  int tiles_x = 0, tiles_y = 0;
+  std::vector<Eigen::Vector3d> tile_axis;
+  std::vector<double> tile_half_angle;
+
   Ray ray(std::size_t i) const { return Ray{origin, directions[i]}; }
   std::optional<Hit> backgroundHit(std::size_t i) const {
     const std::int8_t code = background[i];
@@ -118,7 +127,36 @@ CameraRays castRays(const RenderSpec& spec, std::size_t camera_index) {
       }
     }
   }
+  out.tiles_x = (model.width + CameraRays::kTile - 1) / CameraRays::kTile;
+  out.tiles_y = (model.height + CameraRays::kTile - 1) / CameraRays::kTile;
+  for (int ty = 0; ty < out.tiles_y; ++ty) {
+    for (int tx = 0; tx < out.tiles_x; ++tx) {
+      Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+      const int u1 = std::min(model.width, (tx + 1) * CameraRays::kTile), v1 = std::min(model.height, (ty + 1) * CameraRays::kTile);
+      for (int v = ty * CameraRays::kTile; v < v1; ++v)
+        for (int u = tx * CameraRays::kTile; u < u1; ++u) axis += out.directions[static_cast<std::size_t>(v) * model.width + u].normalized();
+      axis.normalize();
+      double half = 0;
+      for (int v = ty * CameraRays::kTile; v < v1; ++v)
+        for (int u = tx * CameraRays::kTile; u < u1; ++u) {
+          const Eigen::Vector3d d = out.directions[static_cast<std::size_t>(v) * model.width + u].normalized();
+          half = std::max(half, std::atan2(axis.cross(d).norm(), axis.dot(d)));
+        }
+      out.tile_axis.push_back(axis);
+      out.tile_half_angle.push_back(half);
+    }
+  }
   return out;
+}
+
+// whether a sphere can meet any ray of a tile (false only when it certainly cannot)
+bool sphereInCone(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, double half_angle, const Culled& c) {
+  const Eigen::Vector3d w = c.center_base - origin;
+  const double dist = w.norm();
+  if (dist <= c.radius_m * (1 + 1e-9) + 1e-12) return true;  // the camera inside the sphere
+  const double angular_radius = std::asin(std::min(1.0, c.radius_m / dist));
+  const double angle = std::atan2(axis.cross(w).norm(), axis.dot(w));
+  return angle <= half_angle + angular_radius + 1e-6;  // slack far above the rounding of these angles
 }
 
 // one camera's clean render of `objects` (posed for one frame) against the cached background
@@ -149,110 +187,157 @@ CleanView renderObjects(const RenderSpec& spec, std::size_t camera_index, const 
   };
   std::vector<Glass> glass;  // the transparent objects a ray meets in front of the first other surface
 
-  for (int v = 0; v < view.height; ++v) {
-    for (int u = 0; u < view.width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * view.width + u;
-      const Ray ray = rays.ray(i);
-      // the nearest surface that is not glass: an object, the table or the floor
-      std::optional<Hit> best;
-      const RenderObject* hit_object = nullptr;
-      int surface = 0;  // 0 nothing, 1 object, 2 table, 3 floor
-      glass.clear();
-      for (const auto& c : culled) {
-        double t_in, t_out;
-        if (!sphereSpan(c.center_base, c.radius_m, ray, &t_in, &t_out) || !(t_out > 0) || (best && t_in > best->t))
-          continue;
-        auto hit = c.object->intersect(ray);
-        if (!hit) continue;
-        if (c.object->material.type == Material::kTransparent) {
-          glass.push_back({*hit, c.object});
-        } else if (!best || hit->t < best->t) {
-          best = hit;
-          hit_object = c.object;
-          surface = 1;
-        }
-      }
-      // the table when nearer than every object; the floor only where nothing else is
-      const std::int8_t behind = rays.background[i];
-      if (behind != 0 && behind != CameraRays::kFloor && (!best || rays.background_t[i] < best->t)) {
-        best = rays.backgroundHit(i);
-        hit_object = nullptr;
-        surface = 2;
-      } else if (behind == CameraRays::kFloor && !best) {
-        best = rays.backgroundHit(i);
-        surface = 3;
-      }
-      if (!glass.empty()) {
-        glass.erase(std::remove_if(glass.begin(), glass.end(),
-                                   [&](const Glass& g) { return best && !(g.hit.t < best->t); }),
-                    glass.end());
-        std::sort(glass.begin(), glass.end(), [](const Glass& a, const Glass& b) {
-          return a.hit.t < b.hit.t || (a.hit.t == b.hit.t && a.object->id < b.object->id);
-        });
-      }
-      std::array<std::uint8_t, 3> colour = background;
-      double brightness = 1.0;
-      if (best) {
-        view.depth_m[i] = best->t;
-        // Lambert with an ambient floor, so faces turned away from the light stay readable
-        brightness = 0.3 + 0.7 * std::max(0.0, best->normal.dot(light));
-        if (surface == 1) {
-          colour = hit_object->colour_rgb;
-          const MaterialModel& m = hit_object->material;
-          if (m.type == Material::kDark) {
-            if (!(pixelUniform(material_seed, i, hit_object->id, 0) < m.dark_returns)) view.depth_m[i] = 0;
-          } else if (m.type == Material::kSpecular) {
-            if (pixelUniform(material_seed, i, hit_object->id, 0) < m.specular_share)
-              view.depth_m[i] = best->t + m.specular_behind_min_m +
-                                pixelUniform(material_seed, i, hit_object->id, 1) *
-                                    (m.specular_behind_max_m - m.specular_behind_min_m);
-          }
-        } else if (surface == 2) {
-          colour = spec.table.colour_rgb;
-          if (spec.table.checker_m > 0) {
-            const Eigen::Vector3d p = ray.origin + best->t * ray.direction;
-            const long cell = static_cast<long>(std::floor(p.x() / spec.table.checker_m)) +
-                              static_cast<long>(std::floor(p.y() / spec.table.checker_m));
-            if (cell % 2 != 0) brightness *= 0.8;
-          }
-        } else {
-          colour = spec.floor.colour_rgb;
-        }
-      }
-      // the mask holds the nearest object, glass or not
-      const RenderObject* front = !glass.empty() ? glass.front().object : surface == 1 ? hit_object : nullptr;
-      if (front) {
-        view.ids[i] = static_cast<std::uint16_t>(front->id);
-        ++view.visible_pixels[front->id];
-      }
-      std::array<double, 3> rgb;
-      for (std::size_t k = 0; k < 3; ++k) rgb[k] = shade(colour[k], brightness);
-      if (!glass.empty()) {
-        const double ray_norm = ray.direction.norm();
-        // a grazing ray returns from the rim of the nearest glass that reflects it
-        for (const Glass& g : glass) {
-          const MaterialModel& m = g.object->material;
-          if (std::abs(g.hit.normal.dot(ray.direction)) < m.rim_cos_max * ray_norm &&
-              pixelUniform(material_seed, i, g.object->id, 2) < m.rim_probability) {
-            view.depth_m[i] = g.hit.t;
-            break;
+  std::vector<const Culled*> candidates;
+  for (int tile = 0; tile < rays.tiles_x * rays.tiles_y; ++tile) {
+    const int tx = tile % rays.tiles_x, ty = tile / rays.tiles_x;
+    candidates.clear();
+    for (const auto& c : culled)  // in the objects' order, so that ties resolve as they always did
+      if (sphereInCone(rays.origin, rays.tile_axis[static_cast<std::size_t>(tile)],
+                       rays.tile_half_angle[static_cast<std::size_t>(tile)], c))
+        candidates.push_back(&c);
+    const int u1 = std::min(view.width, (tx + 1) * CameraRays::kTile), v1 = std::min(view.height, (ty + 1) * CameraRays::kTile);
+    for (int v = ty * CameraRays::kTile; v < v1; ++v) {
+      for (int u = tx * CameraRays::kTile; u < u1; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * view.width + u;
+        const Ray ray = rays.ray(i);
+        // the nearest surface that is not glass: an object, the table or the floor
+        std::optional<Hit> best;
+        const RenderObject* hit_object = nullptr;
+        int surface = 0;  // 0 nothing, 1 object, 2 table, 3 floor
+        glass.clear();
+        for (const Culled* c : candidates) {
+          double t_in, t_out;
+          if (!sphereSpan(c->center_base, c->radius_m, ray, &t_in, &t_out) || !(t_out > 0) || (best && t_in > best->t))
+            continue;
+          auto hit = c->object->intersect(ray);
+          if (!hit) continue;
+          if (c->object->material.type == Material::kTransparent) {
+            glass.push_back({*hit, c->object});
+          } else if (!best || hit->t < best->t) {
+            best = hit;
+            hit_object = c->object;
+            surface = 1;
           }
         }
-        // the colour behind, tinted by each glass from the back to the front
-        for (auto g = glass.rbegin(); g != glass.rend(); ++g) {
-          const double lit = 0.3 + 0.7 * std::max(0.0, g->hit.normal.dot(light));
-          const double tint = g->object->material.tint;
-          for (std::size_t k = 0; k < 3; ++k) rgb[k] = (1 - tint) * rgb[k] + tint * shade(g->object->colour_rgb[k], lit);
+        // the table when nearer than every object; the floor only where nothing else is
+        const std::int8_t behind = rays.background[i];
+        if (behind != 0 && behind != CameraRays::kFloor && (!best || rays.background_t[i] < best->t)) {
+          best = rays.backgroundHit(i);
+          hit_object = nullptr;
+          surface = 2;
+        } else if (behind == CameraRays::kFloor && !best) {
+          best = rays.backgroundHit(i);
+          surface = 3;
         }
-        for (std::size_t k = 0; k < 3; ++k) rgb[k] = std::clamp(std::round(rgb[k]), 0.0, 255.0);
+        if (!glass.empty()) {
+          glass.erase(std::remove_if(glass.begin(), glass.end(),
+                                     [&](const Glass& g) { return best && !(g.hit.t < best->t); }),
+                      glass.end());
+          std::sort(glass.begin(), glass.end(), [](const Glass& a, const Glass& b) {
+            return a.hit.t < b.hit.t || (a.hit.t == b.hit.t && a.object->id < b.object->id);
+          });
+        }
+        std::array<std::uint8_t, 3> colour = background;
+        double brightness = 1.0;
+        if (best) {
+          view.depth_m[i] = best->t;
+          // Lambert with an ambient floor, so faces turned away from the light stay readable
+          brightness = 0.3 + 0.7 * std::max(0.0, best->normal.dot(light));
+          if (surface == 1) {
+            colour = hit_object->colour_rgb;
+            const MaterialModel& m = hit_object->material;
+            if (m.type == Material::kDark) {
+              if (!(pixelUniform(material_seed, i, hit_object->id, 0) < m.dark_returns)) view.depth_m[i] = 0;
+            } else if (m.type == Material::kSpecular) {
+              if (pixelUniform(material_seed, i, hit_object->id, 0) < m.specular_share)
+                view.depth_m[i] = best->t + m.specular_behind_min_m +
+                                  pixelUniform(material_seed, i, hit_object->id, 1) *
+                                      (m.specular_behind_max_m - m.specular_behind_min_m);
+            }
+          } else if (surface == 2) {
+            colour = spec.table.colour_rgb;
+            if (spec.table.checker_m > 0) {
+              const Eigen::Vector3d p = ray.origin + best->t * ray.direction;
+              const long cell = static_cast<long>(std::floor(p.x() / spec.table.checker_m)) +
+                                static_cast<long>(std::floor(p.y() / spec.table.checker_m));
+              if (cell % 2 != 0) brightness *= 0.8;
+            }
+          } else {
+            colour = spec.floor.colour_rgb;
+          }
+        }
+        // the mask holds the nearest object, glass or not
+        const RenderObject* front = !glass.empty() ? glass.front().object : surface == 1 ? hit_object : nullptr;
+        if (front) {
+          view.ids[i] = static_cast<std::uint16_t>(front->id);
+          ++view.visible_pixels[front->id];
+        }
+        std::array<double, 3> rgb;
+        for (std::size_t k = 0; k < 3; ++k) rgb[k] = shade(colour[k], brightness);
+        if (!glass.empty()) {
+          const double ray_norm = ray.direction.norm();
+          // a grazing ray returns from the rim of the nearest glass that reflects it
+          for (const Glass& g : glass) {
+            const MaterialModel& m = g.object->material;
+            if (std::abs(g.hit.normal.dot(ray.direction)) < m.rim_cos_max * ray_norm &&
+                pixelUniform(material_seed, i, g.object->id, 2) < m.rim_probability) {
+              view.depth_m[i] = g.hit.t;
+              break;
+            }
+          }
+          // the colour behind, tinted by each glass from the back to the front
+          for (auto g = glass.rbegin(); g != glass.rend(); ++g) {
+            const double lit = 0.3 + 0.7 * std::max(0.0, g->hit.normal.dot(light));
+            const double tint = g->object->material.tint;
+            for (std::size_t k = 0; k < 3; ++k) rgb[k] = (1 - tint) * rgb[k] + tint * shade(g->object->colour_rgb[k], lit);
+          }
+          for (std::size_t k = 0; k < 3; ++k) rgb[k] = std::clamp(std::round(rgb[k]), 0.0, 255.0);
+        }
+        for (std::size_t k = 0; k < 3; ++k) view.rgb[3 * i + k] = static_cast<std::uint8_t>(rgb[k]);
       }
-      for (std::size_t k = 0; k < 3; ++k) view.rgb[3 * i + k] = static_cast<std::uint8_t>(rgb[k]);
     }
   }
   return view;
 }
 
 }  // namespace
+
+struct FrameRenderer::Impl {
+  std::vector<calib::CameraModel> models;  // as cast
+  TrueBox table;
+  bool floor = false;
+  double floor_height_m = 0;
+  std::vector<CameraRays> rays;
+};
+
+namespace {
+bool sameCamera(const calib::CameraModel& a, const calib::CameraModel& b) {
+  return a.width == b.width && a.height == b.height && a.K == b.K && a.distortion_model == b.distortion_model &&
+         a.distortion == b.distortion && a.T_base_camera.matrix() == b.T_base_camera.matrix();
+}
+}  // namespace
+
+FrameRenderer::FrameRenderer(const RenderSpec& spec) {
+  auto impl = std::make_shared<Impl>();
+  impl->table = spec.table.box();
+  impl->floor = spec.floor.enabled;
+  impl->floor_height_m = spec.floor.height_m;
+  for (std::size_t c = 0; c < spec.cameras.size(); ++c) {
+    impl->models.push_back(spec.cameras[c].model);
+    impl->rays.push_back(castRays(spec, c));
+  }
+  impl_ = std::move(impl);
+}
+
+CleanView FrameRenderer::render(const RenderSpec& spec, std::size_t camera_index) const {
+  const TrueBox table = spec.table.box();
+  const bool same_background = table.center_m == impl_->table.center_m && table.size_m == impl_->table.size_m &&
+                               spec.floor.enabled == impl_->floor && spec.floor.height_m == impl_->floor_height_m;
+  if (same_background && camera_index < impl_->models.size() &&
+      sameCamera(impl_->models[camera_index], spec.cameras.at(camera_index).model))
+    return renderObjects(spec, camera_index, spec.objects, impl_->rays[camera_index]);
+  return renderObjects(spec, camera_index, spec.objects, castRays(spec, camera_index));
+}
 
 CleanView renderClean(const RenderSpec& spec, std::size_t camera_index, std::size_t frame_index) {
   const CameraRays rays = castRays(spec, camera_index);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -155,6 +156,20 @@ struct CleanView {
 };
 // One camera's noise-free render of frame `frame_index` (objects placed at its time).
 CleanView renderClean(const RenderSpec& spec, std::size_t camera_index, std::size_t frame_index = 0);
+
+// Renders a spec's cameras frame after frame, as a simulator's loop does (tangent eval): each
+// camera's rays and their table and floor hits are cast once, then render() draws the spec's
+// objects where they are now. The same pixels as renderClean (render_test checks). A camera whose
+// pose or intrinsics differ from the ones it was built with is cast again, so it is never wrong.
+class FrameRenderer {
+ public:
+  explicit FrameRenderer(const RenderSpec& spec);
+  CleanView render(const RenderSpec& spec, std::size_t camera_index) const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+};
 
 // The noisy depth of one frame, in metres (0 = no measurement), deterministic for the seed.
 std::vector<double> applyNoise(const CleanView& clean, const NoiseModel& noise, std::uint64_t seed);
