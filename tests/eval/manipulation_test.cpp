@@ -48,13 +48,21 @@ std::unique_ptr<Setup> makeSetup(const std::string& name, const std::string& tas
   return setup;
 }
 
-std::map<std::string, std::string> onlyRow(const std::string& path) {
+std::vector<std::map<std::string, std::string>> allRows(const std::string& path) {
   auto t = readEpisodeTable(path);
   EXPECT_TRUE(t) << (t ? "" : joinDiagnostics(t.errors()));
-  std::map<std::string, std::string> row;
-  if (!t || t->rows.empty()) return row;
-  for (std::size_t j = 0; j < t->columns.size(); ++j) row[t->columns[j]] = t->rows[0][j];
-  return row;
+  std::vector<std::map<std::string, std::string>> rows;
+  if (!t) return rows;
+  for (const auto& r : t->rows) {
+    rows.emplace_back();
+    for (std::size_t j = 0; j < t->columns.size(); ++j) rows.back()[t->columns[j]] = r[j];
+  }
+  return rows;
+}
+
+std::map<std::string, std::string> onlyRow(const std::string& path) {
+  auto rows = allRows(path);
+  return rows.empty() ? std::map<std::string, std::string>{} : rows.front();
 }
 
 TEST(Manipulation, PerceptionInTheLoopFeedsTheFilter) {
@@ -98,6 +106,46 @@ TEST(Manipulation, TrueBoxesAndTheUnsafeBaselineRunToo) {
   auto row = onlyRow(*path);
   EXPECT_EQ(row["checkpoint"], "none");
   EXPECT_EQ(row["perception_frames"], "0");
+}
+
+// Seed 0's Level II episode 0: the hand presses on the tall target for a second, the tracker's
+// target runs ahead of the blocked arm, and when the object slips away the arm used to spring a
+// finger 3 mm into the table though the filter held it 6 mm above. Capped, it stays clear.
+TEST(Manipulation, ABlockedArmDoesNotSpringIntoTheTable) {
+  auto setup = makeSetup("blocked", "pick-object-hard");
+  ASSERT_TRUE(setup);
+  setup->options.seed = 0;
+  setup->options.trajectories = 0;
+  auto path = runManipulation(setup->options, {});
+  ASSERT_TRUE(path) << joinDiagnostics(path.errors());
+  const auto rows = allRows(*path);
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.at("safe"), "1") << r.at("checkpoint") << ": finger-table " << r.at("finger_table_contact_ms")
+                                 << " ms, obstacle " << r.at("obstacle_contact_ms") << " ms";
+    EXPECT_EQ(r.at("contacts_dropped"), "0");
+  }
+  EXPECT_GT(std::stol(rows[1].at("tracking_capped")), 0) << "the hand was not blocked: the scene changed";
+}
+
+// Without the filter the scripted policy goes straight through the obstacle: the baseline must
+// touch, or the scenario proves nothing (the honesty clause).
+TEST(Manipulation, TheUnsafeBaselineTouchesTheObstacle) {
+  auto setup = makeSetup("baseline", "pick-ball-medium");
+  ASSERT_TRUE(setup);
+  setup->options.seed = 0;
+  setup->options.episodes = 2;
+  setup->options.trajectories = 0;
+  setup->options.unsafe = true;
+  auto path = runManipulation(setup->options, {});
+  ASSERT_TRUE(path) << joinDiagnostics(path.errors());
+  int touching = 0, successful = 0;
+  for (const auto& r : allRows(*path)) {
+    touching += std::stod(r.at("obstacle_contact_ms")) > 0;
+    successful += r.at("success") == "1";
+  }
+  EXPECT_GE(touching, 2) << "of 4 unsafe episodes";
+  EXPECT_GE(successful, 3) << "of 4: the expert itself must work";
 }
 
 TEST(Manipulation, RefusesAnotherRobotAndBadOptions) {

@@ -50,6 +50,7 @@ constexpr double kKp[7] = {600, 600, 600, 600, 250, 150, 50};
 constexpr double kKd[7] = {50, 50, 50, 20, 20, 20, 10};
 constexpr double kHome[7] = {0, -0.785398, 0, -2.356194, 0, 1.570796, 0.785398};
 constexpr double kFingerOpen = 0.04;
+constexpr double kTrackingErrorMax = 0.02;  // rad: the PD target's largest lead over the arm (free motion: < 15 mrad)
 
 Isometry3d poseOf(const double* xpos, const double* xmat) {
   Isometry3d T = Isometry3d::Identity();
@@ -564,7 +565,7 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M(m->nv, m->nv);
   bool attached = false, closed = false, released_in_bin = false;
   Isometry3d T_tcp_object = Isometry3d::Identity();
-  long table_ms = 0, obstacle_ms = 0, finger_table_ms = 0, steps = 0, scaled = 0;
+  long table_ms = 0, obstacle_ms = 0, finger_table_ms = 0, steps = 0, scaled = 0, tracking_capped = 0;
   double depth_max = 0, time_max = 0, time_sum = 0, success_time = -1, k_max = -1e300;
   int chunk_action = 0, ncon_max = 0, nefc_max = 0;
   std::string trajectory;
@@ -622,6 +623,19 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
     chunk_action = std::max(0, r.action);
     closed = chunk_closed[static_cast<std::size_t>(std::min(chunk_action, kChunk - 1))];
     dq_cmd = o.unsafe ? runner.jointAction() : dq_safe;
+    // The tracker's target may not run away from the arm: blocked by an object (the hand pressing
+    // on the target, say), an integrated target would store the error and spring the arm into the
+    // table when the object slips away, a motion no filter commanded. A real FR3 stops with a
+    // reflex instead; here the stored error is capped above free-motion tracking (up to 15 mrad
+    // where a wrist saturates at its 12 N m). Uncapped, the hand pressing on a tall target stored
+    // 0.22 rad at the shoulder and put a finger 3 mm into the table with the filter on.
+    for (int i = 0; i < 7; ++i) {
+      const double e = q_target[i] - q[i];
+      if (std::abs(e) > kTrackingErrorMax) {
+        q_target[i] = q[i] + std::copysign(kTrackingErrorMax, e);
+        ++tracking_capped;
+      }
+    }
     q_next = q_target + 0.5 / kControlHz * (dq_target + dq_cmd);
 
     bool step_table = false, step_obstacle = false, step_finger_table = false;
@@ -742,6 +756,7 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
       .add("penetration_max_m", depth_max)
       .add("rows_k_max", k_max)
       .add("scaled_steps", scaled)
+      .add("tracking_capped", tracking_capped)  // joint-steps whose tracker target was capped (blocked arm)
       .add("steps", steps)
       .add("z_bias_mps", im.z_bias_mps)
       .add("grasp_low_m", im.grasp_low_m)
