@@ -148,6 +148,27 @@ TEST(Manipulation, TheUnsafeBaselineTouchesTheObstacle) {
   EXPECT_GE(successful, 3) << "of 4: the expert itself must work";
 }
 
+// Seed 0's pick-fruit-easy episode 405: a 6.7 cm carton the arm half hides keeps too few points
+// for the pipeline's 640 x 480 threshold, and its box from one camera's visual hull, 0.9 m long
+// along the ray, swallowed the arm; pushed out, the hand knocked the fruit off the table. With
+// the threshold scaled to the eval's 240 x 180 the episode succeeds and stays safe.
+TEST(Manipulation, ASmallHalfHiddenObjectKeepsItsPointBox) {
+  auto setup = makeSetup("small", "pick-fruit-easy");
+  ASSERT_TRUE(setup);
+  setup->options.seed = 0;
+  setup->options.episodes = 406;
+  setup->options.shard = 405;
+  setup->options.shards = 406;  // episode 405 alone
+  setup->options.trajectories = 0;
+  auto path = runManipulation(setup->options, {});
+  ASSERT_TRUE(path) << joinDiagnostics(path.errors());
+  const auto rows = allRows(*path);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].at("episode"), "405");
+  EXPECT_EQ(rows[0].at("success"), "1");
+  EXPECT_EQ(rows[0].at("safe"), "1") << "finger-table " << rows[0].at("finger_table_contact_ms") << " ms";
+}
+
 TEST(Manipulation, RefusesAnotherRobotAndBadOptions) {
   auto setup = makeSetup("iiwa", "pick-fruit-easy", kSource + "/data/robots/iiwa14/iiwa14.yaml");
   ASSERT_TRUE(setup);

@@ -487,6 +487,13 @@ Result<Outcome> runPickEpisode(const TaskContext& ctx, const std::string& scenar
     live::LiveOptions lo;
     lo.pipeline.threads = 1;
     lo.pipeline.object_stride_px = 1;
+    // The pipeline's point counts are for 640 x 480 (min_points 50): at 240 x 180 a 6 cm carton
+    // the arm half hides keeps fewer than 50 good points though 92 % of its mask has depth, and an
+    // object with too few points is bounded by the visual hull of its masks, which from the one
+    // camera that sees it is the whole cone down to the table: a box 0.9 m long that swallowed the
+    // arm (seed 0, pick-fruit-easy episode 405). Scaled with the pixel count, floor 10.
+    lo.pipeline.min_points = std::max<std::size_t>(
+        10, static_cast<std::size_t>(std::lround(50.0 * o.camera_width * o.camera_height / (640.0 * 480.0))));
     lo.tracker.capacity = capacity;
     lo.retain_freed_memory = false;
     auto created = live::LivePerception::create(render::sceneDescription(cams->spec), lo);
