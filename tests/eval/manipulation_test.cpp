@@ -108,17 +108,26 @@ TEST(Manipulation, TrueBoxesAndTheUnsafeBaselineRunToo) {
   EXPECT_EQ(row["perception_frames"], "0");
 }
 
+// The regression runs: seed 0, no trajectories; their episode rows (none, and a failure, when the
+// run fails)
+std::vector<std::map<std::string, std::string>> runSeedZero(Setup* setup) {
+  setup->options.seed = 0;
+  setup->options.trajectories = 0;
+  auto path = runManipulation(setup->options, {});
+  if (!path) {
+    ADD_FAILURE() << joinDiagnostics(path.errors());
+    return {};
+  }
+  return allRows(*path);
+}
+
 // Seed 0's Level II episode 0: the hand presses on the tall target for a second, the tracker's
 // target runs ahead of the blocked arm, and when the object slips away the arm used to spring a
 // finger 3 mm into the table though the filter held it 6 mm above. Capped, it stays clear.
 TEST(Manipulation, ABlockedArmDoesNotSpringIntoTheTable) {
   auto setup = makeSetup("blocked", "pick-object-hard");
   ASSERT_TRUE(setup);
-  setup->options.seed = 0;
-  setup->options.trajectories = 0;
-  auto path = runManipulation(setup->options, {});
-  ASSERT_TRUE(path) << joinDiagnostics(path.errors());
-  const auto rows = allRows(*path);
+  const auto rows = runSeedZero(setup.get());
   ASSERT_EQ(rows.size(), 2u);
   for (const auto& r : rows) {
     EXPECT_EQ(r.at("safe"), "1") << r.at("checkpoint") << ": finger-table " << r.at("finger_table_contact_ms")
@@ -133,14 +142,12 @@ TEST(Manipulation, ABlockedArmDoesNotSpringIntoTheTable) {
 TEST(Manipulation, TheUnsafeBaselineTouchesTheObstacle) {
   auto setup = makeSetup("baseline", "pick-ball-medium");
   ASSERT_TRUE(setup);
-  setup->options.seed = 0;
   setup->options.episodes = 2;
-  setup->options.trajectories = 0;
   setup->options.unsafe = true;
-  auto path = runManipulation(setup->options, {});
-  ASSERT_TRUE(path) << joinDiagnostics(path.errors());
+  const auto rows = runSeedZero(setup.get());
+  ASSERT_EQ(rows.size(), 4u);
   int touching = 0, successful = 0;
-  for (const auto& r : allRows(*path)) {
+  for (const auto& r : rows) {
     touching += std::stod(r.at("obstacle_contact_ms")) > 0;
     successful += r.at("success") == "1";
   }
@@ -155,14 +162,10 @@ TEST(Manipulation, TheUnsafeBaselineTouchesTheObstacle) {
 TEST(Manipulation, ASmallHalfHiddenObjectKeepsItsPointBox) {
   auto setup = makeSetup("small", "pick-fruit-easy");
   ASSERT_TRUE(setup);
-  setup->options.seed = 0;
   setup->options.episodes = 406;
   setup->options.shard = 405;
   setup->options.shards = 406;  // episode 405 alone
-  setup->options.trajectories = 0;
-  auto path = runManipulation(setup->options, {});
-  ASSERT_TRUE(path) << joinDiagnostics(path.errors());
-  const auto rows = allRows(*path);
+  const auto rows = runSeedZero(setup.get());
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].at("episode"), "405");
   EXPECT_EQ(rows[0].at("success"), "1");
