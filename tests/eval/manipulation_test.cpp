@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
+#include <thread>
 
 #include "episode_table.hpp"
 #include "filter_cmd.hpp"
@@ -106,6 +108,35 @@ TEST(Manipulation, TrueBoxesAndTheUnsafeBaselineRunToo) {
   auto row = onlyRow(*path);
   EXPECT_EQ(row["checkpoint"], "none");
   EXPECT_EQ(row["perception_frames"], "0");
+}
+
+// Shards of one run usually share an output folder, and on one machine they run at once. Each
+// process keeps MuJoCo's scratch files (scene-0.xml, the mesh links) in a folder of its own: two
+// shards writing the same ones collided ("cannot link the mesh: File exists", or one shard
+// simulating the other's scene). The output folder ends with the shards' tables and nothing else.
+TEST(Manipulation, ShardsRunningAtOnceIntoOneFolderKeepTheirScratchApart) {
+  auto a = makeSetup("shards", "pick-fruit-easy");
+  auto b = makeSetup("shards", "pick-fruit-easy");
+  ASSERT_TRUE(a && b);
+  for (auto* s : {a.get(), b.get()}) {
+    s->options.unsafe = s->options.truth_boxes = true;  // no perception: the episodes are short
+    s->options.episodes = 2;
+    s->options.shards = 2;
+    s->options.trajectories = 0;
+  }
+  b->options.shard = 1;
+  Result<std::string> path_a(Diagnostics{}), path_b(Diagnostics{});
+  std::thread other([&] { path_b = runManipulation(b->options, {}); });
+  path_a = runManipulation(a->options, {});
+  other.join();
+  ASSERT_TRUE(path_a) << joinDiagnostics(path_a.errors());
+  ASSERT_TRUE(path_b) << joinDiagnostics(path_b.errors());
+  EXPECT_EQ(onlyRow(*path_a)["episode"], "0");
+  EXPECT_EQ(onlyRow(*path_b)["episode"], "1");
+  std::set<std::string> entries;
+  for (const auto& e : fs::directory_iterator(a->options.output)) entries.insert(e.path().filename().string());
+  EXPECT_EQ(entries, (std::set<std::string>{"episodes-pick-fruit-easy-unsafe-shard-0-of-2.csv",
+                                            "episodes-pick-fruit-easy-unsafe-shard-1-of-2.csv", "trajectories"}));
 }
 
 // The regression runs: seed 0, no trajectories; their episode rows (none, and a failure, when the

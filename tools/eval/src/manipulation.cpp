@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include <stdlib.h>  // mkdtemp
+
 #include "episode_table.hpp"
 #include "fr3_scene.hpp"
 #include "mujoco_util.hpp"
@@ -808,9 +810,22 @@ Result<std::string> runManipulation(const ManipulationOptions& o, const Progress
   std::error_code ec;
   fs::create_directories(fs::path(o.output) / "trajectories", ec);
   if (ec) return fail("-o", o.output + ": cannot create the folder: " + ec.message());
+  // MuJoCo's scratch files (the converted robot, its mesh links, one scene file per thread) go
+  // to a folder of this process's own: shards of one run often share an output folder, and two
+  // processes rewriting one scene-0.xml and one set of mesh links collide (a shard failed with
+  // "cannot link the mesh: File exists" when two started together)
+  std::string scratch = (fs::temp_directory_path() / "tangent-eval-XXXXXX").string();
+  if (!mkdtemp(scratch.data())) return fail("-o", "cannot create a scratch folder in " + fs::temp_directory_path().string());
+  struct RemoveScratch {
+    std::string dir;
+    ~RemoveScratch() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  } remove_scratch{scratch};
   TaskContext ctx;
   ctx.o = &o;
-  ctx.work_dir = (fs::path(o.output) / ".mujoco").string();
+  ctx.work_dir = scratch;
   const std::string package_root = o.package_root.empty() ? fs::path(o.urdf).parent_path().string() : o.package_root;
   auto robot = convertUrdf(o.urdf, package_root, ctx.work_dir);
   if (!robot) return robot.errors();
