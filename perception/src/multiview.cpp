@@ -199,6 +199,22 @@ void clipToWorkspace(const constraints::Workspace& w, const Eigen::Vector3d& o, 
   }
 }
 
+// Clips the ray o + t d to the box (slabs in the box's frame).
+void clipToBox(const OrientedBox& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double* t0, double* t1) {
+  const Eigen::Vector3d ol = box.R_base_box.transpose() * (o - box.center_base), dl = box.R_base_box.transpose() * d;
+  for (int a = 0; a < 3; ++a) {
+    const double h = 0.5 * box.size_m[a];
+    if (std::abs(dl[a]) < 1e-12) {
+      if (std::abs(ol[a]) > h) *t1 = -1;
+      continue;
+    }
+    double ta = (-h - ol[a]) / dl[a], tb = (h - ol[a]) / dl[a];
+    if (ta > tb) std::swap(ta, tb);
+    *t0 = std::max(*t0, ta);
+    *t1 = std::min(*t1, tb);
+  }
+}
+
 // Squared distance from p (box frame) to the box of half sizes h.
 double boxDistance2(const Eigen::Vector3d& local, const Eigen::Vector3d& h) {
   return (local.cwiseAbs() - h).cwiseMax(0.0).squaredNorm();
@@ -506,7 +522,7 @@ std::size_t keepNearestCluster(ObjectCloud* cloud, const calib::CameraModel& cam
 Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<View>& views, std::uint32_t id,
                               const std::optional<constraints::Plane>& table,
                               const std::optional<constraints::Workspace>& workspace, const PipelineOptions& options,
-                              const ViewRegions* regions) {
+                              const ViewRegions* regions, const OrientedBox* within) {
   std::vector<ViewContext> ctx = contexts(scene, views);
   const PipelineOptions& o = options;
   // which views hold the object, how much of it, and whether its mask reaches the image border
@@ -653,6 +669,7 @@ Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<V
         else if (h0 < 0) t1 = -1;  // below the table looking away from it
       }
       if (workspace) clipToWorkspace(*workspace, origin, dir, &t0, &t1);
+      if (within) clipToBox(*within, origin, dir, &t0, &t1);
       const std::size_t pi =
           static_cast<std::size_t>(rays[r].v) * static_cast<std::size_t>(pv.mask.width) + static_cast<std::size_t>(rays[r].u);
       if (!ctx[primary].far_limit.empty()) t1 = std::min(t1, static_cast<double>(ctx[primary].far_limit[pi]));

@@ -965,7 +965,13 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
   parallelFor(result.clouds.size(), options.threads, [&](std::size_t i) {
     const ObjectCloud& cloud = result.clouds[i];
     if (cloud.role != ObjectRole::kObstacle) return;
-    if (wantsHull(cloud) && cloud.shares.mask_pixels < options.min_points) return;
+    const OrientedBox* within = nullptr;
+    if (cache)
+      for (const auto& [id, region] : cache->regions)
+        if (id == cloud.id) within = &region;
+    // a mask too small for a box of its own still bounds a tracked object inside its region:
+    // skipped, the object is held and grown, and forgotten while the arm hides it
+    if (wantsHull(cloud) && cloud.shares.mask_pixels < options.min_points && !within) return;
     BoxFit fit;
     constraints::BoxSource source;
     source.valid_depth_share = cloud.shares.valid();
@@ -974,7 +980,11 @@ Result<SceneResult> runScenePipeline(const SceneDescription& scene, const std::v
       const auto th = Clock::now();
       PipelineOptions serial = options;
       serial.threads = 1;  // already one object per thread
-      auto hull = visualHull(scene, views, cloud.id, result.table, options.workspace, serial, &regions);
+      auto hull = visualHull(scene, views, cloud.id, result.table, options.workspace, serial, &regions, within);
+      if (!hull && within) {
+        if (cloud.shares.mask_pixels < options.min_points) return;  // held, as any mask this small
+        hull = visualHull(scene, views, cloud.id, result.table, options.workspace, serial, &regions);
+      }
       if (!hull) {
         fits[i] = Result<BoxFit>(Diagnostic{scene.root_dir, 0, 0, "objects",
                                             "object " + cloud.name + ": " + hull.errors().front().message});

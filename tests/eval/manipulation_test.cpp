@@ -186,21 +186,34 @@ TEST(Manipulation, TheUnsafeBaselineTouchesTheObstacle) {
   EXPECT_GE(successful, 3) << "of 4: the expert itself must work";
 }
 
+// Seed 0's pick-fruit-easy episode `episode` alone, filtered: it must succeed and stay safe.
+void expectFruitEpisodeSucceedsSafely(const std::string& name, int episode, double rows_k_max = 1e9) {
+  auto setup = makeSetup(name, "pick-fruit-easy");
+  ASSERT_TRUE(setup);
+  setup->options.episodes = episode + 1;
+  setup->options.shard = episode;
+  setup->options.shards = episode + 1;
+  const auto rows = runSeedZero(setup.get());
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].at("episode"), std::to_string(episode));
+  EXPECT_EQ(rows[0].at("success"), "1");
+  EXPECT_EQ(rows[0].at("safe"), "1") << "finger-table " << rows[0].at("finger_table_contact_ms") << " ms";
+  EXPECT_LT(std::stod(rows[0].at("rows_k_max")), rows_k_max) << "the arm was deep inside a perceived box";
+}
+
 // Seed 0's pick-fruit-easy episode 405: a 6.7 cm carton the arm half hides keeps too few points
 // for the pipeline's 640 x 480 threshold, and its box from one camera's visual hull, 0.9 m long
 // along the ray, swallowed the arm; pushed out, the hand knocked the fruit off the table. With
 // the threshold scaled to the eval's 240 x 180 the episode succeeds and stays safe.
-TEST(Manipulation, ASmallHalfHiddenObjectKeepsItsPointBox) {
-  auto setup = makeSetup("small", "pick-fruit-easy");
-  ASSERT_TRUE(setup);
-  setup->options.episodes = 406;
-  setup->options.shard = 405;
-  setup->options.shards = 406;  // episode 405 alone
-  const auto rows = runSeedZero(setup.get());
-  ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].at("episode"), "405");
-  EXPECT_EQ(rows[0].at("success"), "1");
-  EXPECT_EQ(rows[0].at("safe"), "1") << "finger-table " << rows[0].at("finger_table_contact_ms") << " ms";
+TEST(Manipulation, ASmallHalfHiddenObjectKeepsItsPointBox) { expectFruitEpisodeSucceedsSafely("small", 405); }
+
+// Seed 0's pick-fruit-easy episode 280: the arm hides all but a sliver of a distractor from the
+// one camera that sees it, and the sliver's visual hull, its viewing cone down to the table, lay
+// along the arm (the arm 31 cm inside the box's rows); pushed out of it, the hand knocked the
+// fruit off and touched the table. Bounded by the distractor's tracked box grown by the furthest
+// it can have moved (live mode's regions), the box stays at the distractor.
+TEST(Manipulation, AnObjectTheArmAlmostHidesStaysInItsTrackedRegion) {
+  expectFruitEpisodeSucceedsSafely("sliver", 280, 0.05);
 }
 
 TEST(Manipulation, RefusesAnotherRobotAndBadOptions) {

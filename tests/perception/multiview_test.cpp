@@ -368,6 +368,13 @@ TEST(Multiview, NearestClusterIsKept) {
   EXPECT_EQ(speck.points_base.cols(), 950);
 }
 
+void expectHoldsCorners(const OrientedBox& box, const Block& b) {
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner((k & 1) ? b.hi.x() : b.lo.x(), (k & 2) ? b.hi.y() : b.lo.y(), (k & 4) ? b.hi.z() : b.lo.z());
+    EXPECT_TRUE(box.contains(corner, 1e-4)) << "corner " << k;
+  }
+}
+
 // The box of the visual hull holds the whole block, and is within a small factor of it.
 void expectHullHolds(const Block& b, const Rig& r, double max_ratio) {
   PipelineOptions o = noiseless();
@@ -381,11 +388,7 @@ void expectHullHolds(const Block& b, const Rig& r, double max_ratio) {
   ASSERT_TRUE(box) << box.message();
   OrientedBox grown = *box;
   coverSilhouettes(&grown, r.scene, r.views, b.id, o);
-  for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d corner((k & 1) ? b.hi.x() : b.lo.x(), (k & 2) ? b.hi.y() : b.lo.y(),
-                                 (k & 4) ? b.hi.z() : b.lo.z());
-    EXPECT_TRUE(grown.contains(corner, 1e-4)) << "corner " << k;
-  }
+  expectHoldsCorners(grown, b);
   const double truth = (b.hi - b.lo).prod();
   EXPECT_LE(grown.volume(), max_ratio * truth) << grown.size_m.transpose();
   // nothing below the table (but the plane's uncertainty)
@@ -543,6 +546,41 @@ TEST(Multiview, OneViewGivesTheConeDownToTheTable) {
   }
   EXPECT_LT(nearest, 0.2);
   EXPECT_NEAR(lowest, 0.0, 0.005);
+}
+
+// A region known to hold the object (live mode: its tracked box grown by the furthest it can have
+// moved) clips the rays: from one camera the hull is then the cone's part inside the region,
+// which still holds the whole block, instead of the cone from near the camera to the table. A
+// region the cone misses leaves no sample: an error, on which the pipeline uses the whole hull.
+TEST(Multiview, AHullInsideARegionIsTheConesPartInIt) {
+  Block dark;
+  dark.material = Material::kDark;
+  const Rig r = rig({dark}, 1);
+  constraints::Plane table;
+  const PipelineOptions o = noiseless();
+  OrientedBox region;
+  region.center_base = 0.5 * (dark.lo + dark.hi);
+  region.size_m = (dark.hi - dark.lo).array() + 0.06;  // 3 cm on every side
+  region.R_base_box = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // not axis-aligned
+  region.size_m += Eigen::Vector3d(0.03, 0.03, 0);  // still holds the block turned by 0.3 rad
+  auto whole = visualHull(r.scene, r.views, dark.id, table, std::nullopt, o);
+  auto inside = visualHull(r.scene, r.views, dark.id, table, std::nullopt, o, nullptr, &region);
+  ASSERT_TRUE(whole && inside) << (whole ? inside.message() : whole.message());
+  for (Eigen::Index i = 0; i < inside->samples_base.cols(); ++i)
+    ASSERT_TRUE(region.contains(inside->samples_base.col(i), 1e-9)) << inside->samples_base.col(i).transpose();
+  auto box = fitBox(inside->samples_base);
+  ASSERT_TRUE(box) << box.message();
+  OrientedBox grown = *box;
+  coverSilhouettes(&grown, r.scene, r.views, dark.id, o);
+  expectHoldsCorners(grown, dark);
+  const double whole_volume = fitBox(whole->samples_base).value().volume();
+  EXPECT_LT(grown.volume(), 0.25 * whole_volume) << grown.size_m.transpose();
+  EXPECT_LE(grown.volume(), region.volume());
+  // a region beside the cone
+  region.center_base += Eigen::Vector3d(0, 0.5, 0);
+  auto missed = visualHull(r.scene, r.views, dark.id, table, std::nullopt, o, nullptr, &region);
+  ASSERT_FALSE(missed);
+  EXPECT_NE(missed.message().find("empty"), std::string::npos) << missed.message();
 }
 
 TEST(Multiview, VisualHullOfAnUnseenObjectIsAnError) {

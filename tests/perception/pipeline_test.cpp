@@ -751,6 +751,70 @@ TEST(Pipeline, RunsEndToEndAndSkipsTargetsAndSparseObjects) {
 
 // Views, objects and boxes are shared out over threads; every thread count must give the very
 // same result as one thread (the bundled small scene: two views, distortion, several objects).
+// Live mode's regions (PipelineCache::regions: where a tracked object can be now) bound the boxes
+// of objects without good depth: a dark block seen by one camera gets the part of its viewing
+// cone inside its region instead of the whole cone to the table, and a mask too small for a box
+// of its own (a sliver the arm left visible) still gives one inside its region, where without a
+// region it is skipped.
+TEST(Pipeline, RegionsBoundTheHullsOfTrackedObjects) {
+  SceneDescription scene = oneCameraScene();
+  scene.objects.push_back({1, "dark", ObjectRole::kObstacle, 0.0});
+  scene.objects.push_back({3, "sliver", ObjectRole::kObstacle, 0.0});
+  const auto& cam = scene.cameras[0];
+  View view = blockView(cam, 20, 70, 20, 70, 0.1);
+  for (std::size_t i = 0; i < view.mask.ids.size(); ++i)
+    if (view.mask.ids[i] == 1) view.depth.depth_m[i] = 0.0f;  // no return: dark
+  for (int y = 100; y < 102; ++y)
+    for (int x = 140; x < 142; ++x) view.mask.ids[static_cast<std::size_t>(y * cam.model.width + x)] = 3;
+  view.frame = "000000";
+  PipelineOptions o;
+  o.erode_px = 1;
+  o.table = constraints::Plane{};  // z = 0: the lone dark block would otherwise hide most of the plane's evidence
+  o.table->name = "table";
+  o.table->normal = Eigen::Vector3d::UnitZ();
+  o.detect_plane = false;
+  const auto boxOf = [](const SceneResult& r, const std::string& name) -> const constraints::Box* {
+    for (const auto& b : r.constraints.boxes)
+      if (b.name == name) return &b;
+    return nullptr;
+  };
+  auto free = runScenePipeline(scene, {view}, o);
+  ASSERT_TRUE(free) << free.message();
+  const constraints::Box* cone = boxOf(*free, "dark");
+  ASSERT_NE(cone, nullptr);
+  EXPECT_EQ(boxOf(*free, "sliver"), nullptr);  // 4 pixels: skipped
+  // the block: pixels [20, 70) at f = 150 from 1 m, its top 0.1 m above the table
+  const auto pixelAt = [&](double u, double v, double z) {
+    return Eigen::Vector3d((u - cam.model.cx()) / 150 * (1 - z), -(v - cam.model.cy()) / 150 * (1 - z), z);
+  };
+  PipelineCache cache;
+  OrientedBox dark_region, sliver_region;
+  // the block's cone from 2 cm below its top to the table, and 2 cm on every side
+  dark_region.center_base = pixelAt(44.5, 44.5, 0.06);
+  dark_region.size_m = (pixelAt(69.5, 19.5, 0.0) - pixelAt(19.5, 69.5, 0.0)).cwiseAbs() + Eigen::Vector3d(0.04, 0.04, 0);
+  dark_region.size_m.z() = 0.16;
+  sliver_region.center_base = pixelAt(141, 101, 0.05);
+  sliver_region.size_m = Eigen::Vector3d(0.05, 0.05, 0.1);
+  cache.regions = {{1, dark_region}, {3, sliver_region}};
+  auto bounded = runScenePipeline(scene, {view}, o, &cache);
+  ASSERT_TRUE(bounded) << bounded.message();
+  const constraints::Box* dark = boxOf(*bounded, "dark");
+  const constraints::Box* sliver = boxOf(*bounded, "sliver");
+  ASSERT_NE(dark, nullptr);
+  ASSERT_NE(sliver, nullptr);
+  const auto volume = [](const constraints::Box& b) { return b.size_m.prod(); };
+  EXPECT_LT(volume(*dark), 0.5 * volume(*cone)) << dark->size_m.transpose() << " against " << cone->size_m.transpose();
+  EXPECT_LE(volume(*sliver), sliver_region.volume() * 1.001);
+  // both inside their regions (their centres), and the dark box still holds the block's corners
+  EXPECT_TRUE(sliver_region.contains(sliver->center_m));
+  OrientedBox as_box;
+  as_box.center_base = dark->center_m;
+  as_box.R_base_box = dark->R_base_box;
+  as_box.size_m = dark->size_m;
+  for (const Eigen::Vector3d& corner : {pixelAt(20, 20, 0.1), pixelAt(69, 69, 0.1), pixelAt(20, 69, 0.0), pixelAt(69, 20, 0.0)})
+    EXPECT_TRUE(as_box.contains(corner, 2e-3)) << corner.transpose();
+}
+
 TEST(Pipeline, EveryThreadCountGivesTheSameResult) {
   const auto scene = readSceneDescription(std::string(TANGENT_SOURCE_DIR) + "/data/scenes/tabletop_small");
   ASSERT_TRUE(scene) << scene.message();

@@ -49,6 +49,10 @@ struct LiveOptions {
   // time-stamping fault, and its points would land in the wrong place
   double pose_jump_m = 0.05;
   double pose_jump_rad = 0.2;
+  // an object bounded by its visual hull (depth missing or wrong) is bounded by the hull's part
+  // inside its tracked box grown by TrackerOptions::object_speed_max_mps x the time since the last
+  // frame set (PipelineCache::regions); false: by the whole hull (the tests' negative control)
+  bool bound_hulls_by_tracks = true;
   // create() calls retainFreedMemory() (process-wide; see there)
   bool retain_freed_memory = true;
 };
@@ -108,6 +112,7 @@ class LivePerception {
   std::vector<std::optional<Eigen::Isometry3d>> last_pose_;  // per camera, moving cameras only
   bool any_ = false;
   double last_capture_s_ = 0;
+  std::vector<constraints::LiveBox> last_boxes_;  // the active boxes of the last snapshot
 };
 
 }  // namespace tangent::live

@@ -77,12 +77,13 @@ std::vector<std::pair<std::uint32_t, DepthShares>> mergeDepthShares(const ViewRe
 // on hull_mask_px-dilated masks), between depth_min_m and support_depth_m into the table plane,
 // inside `workspace`.
 // A ray stops where its own view measured a depth that another view contradicts (the surface
-// seen through the object is behind it). Error when no view's mask holds the object or no sample
-// survives.
+// seen through the object is behind it). `within` (optional): a region known to hold the object,
+// such as live mode's tracked box grown by the furthest the object can have moved; the rays are
+// clipped to it too. Error when no view's mask holds the object or no sample survives.
 Result<HullResult> visualHull(const SceneDescription& scene, const std::vector<View>& views, std::uint32_t id,
                               const std::optional<constraints::Plane>& table,
                               const std::optional<constraints::Workspace>& workspace, const PipelineOptions& options,
-                              const ViewRegions* regions = nullptr);
+                              const ViewRegions* regions = nullptr, const OrientedBox* within = nullptr);
 
 // Grows *box along its own axes until, in every view, the ray of every vertex of the convex hull
 // of the object's mask (undistorted, specks below silhouette_min_component_px ignored) meets it;

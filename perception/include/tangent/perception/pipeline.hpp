@@ -215,6 +215,13 @@ struct PipelineCache {
   // by object id, the orientation its box had in the previous frame set (live mode's tracker);
   // see PipelineOptions::orientation_keep
   std::vector<std::pair<std::uint32_t, Eigen::Matrix3d>> orientations;
+  // by object id, a region that holds the object in this frame set (live mode: its tracked box,
+  // grown by the furthest the object can have moved since it was seen). An object bounded by its
+  // visual hull is bounded by the hull's part inside this region: when the arm hides all but a
+  // sliver of an object from the one camera that sees it, the hull alone is the sliver's cone
+  // down to the table, a box along the arm. Without samples inside, the whole hull is used (the
+  // object moved faster than assumed).
+  std::vector<std::pair<std::uint32_t, OrientedBox>> regions;
 };
 // Ray tables for the scene's distorted cameras (a pinhole's closed form is as fast as a table).
 PipelineCache makePipelineCache(const SceneDescription& scene);
