@@ -86,8 +86,7 @@ Result<RobotMjcf> convertUrdf(const std::string& urdf, const std::string& packag
   const std::string urdf_out = (fs::path(work_dir) / "robot.urdf").string();
   const std::string mjcf_out = (fs::path(work_dir) / "robot.xml").string();
   std::ofstream(urdf_out) << text;
-  static std::mutex global_xml;  // mj_saveLastXML reads MuJoCo's one global parsed document
-  std::lock_guard<std::mutex> lock(global_xml);
+  std::lock_guard<std::mutex> lock(mujocoXmlMutex());  // mj_saveLastXML writes the last model parsed
   char error[1024] = {};
   ModelPtr model(mj_loadXML(urdf_out.c_str(), nullptr, error, sizeof error));
   if (!model) return Diagnostics{{urdf, 0, 0, "", std::string("MuJoCo cannot load it: ") + error}};

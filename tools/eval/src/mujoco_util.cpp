@@ -4,9 +4,15 @@
 
 namespace tangent::eval {
 
+std::mutex& mujocoXmlMutex() {
+  static std::mutex m;
+  return m;
+}
+
 Result<ModelPtr> loadModel(const std::string& path) {
   if (!std::ifstream(path)) return Diagnostics{{path, 0, 0, "", "cannot read the MuJoCo model"}};
   char error[1024] = {};
+  std::lock_guard<std::mutex> lock(mujocoXmlMutex());
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
   if (!m) return Diagnostics{{path, 0, 0, "", std::string("MuJoCo cannot load it: ") + error}};
   return ModelPtr(m);
