@@ -138,17 +138,19 @@ FrameOutcome LivePerception::process(FrameSet frames, constraints::ConstraintSna
     out.kind = FrameOutcome::Kind::kOutOfOrder;
     return out;
   }
-  // where each tracked object can be now: its box in the last snapshot, grown by the furthest it
-  // can have moved since that snapshot's capture (a held box is already grown up to then)
+  // where each tracked object can be now (BoxTracker::reachable): the visual hulls' regions
   cache_.regions.clear();
-  if (options_.bound_hulls_by_tracks && any_)
-    for (const auto& box : last_boxes_) {
+  if (options_.bound_hulls_by_tracks) {
+    std::vector<constraints::LiveBox> reachable;
+    tracker_.reachable(oldest, &reachable);
+    for (const auto& box : reachable) {
       perception::OrientedBox region;
       region.center_base = box.center_m;
       region.R_base_box = box.R_base_box;
-      region.size_m = box.size_m.array() + 2 * options_.tracker.object_speed_max_mps * (oldest - last_capture_s_);
+      region.size_m = box.size_m;
       cache_.regions.emplace_back(static_cast<std::uint32_t>(box.id), region);
     }
+  }
   auto result = perception::runScenePipeline(scene, views, options_.pipeline, &cache_);
   out.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   if (!result) {
@@ -169,12 +171,8 @@ FrameOutcome LivePerception::process(FrameSet frames, constraints::ConstraintSna
   out.tracker = tracker_.update(result->constraints.boxes, oldest, frames.sequence, snapshot);
   // the next set's boxes keep these orientations where they fit as well (PipelineOptions::orientation_keep)
   cache_.orientations.clear();
-  last_boxes_.clear();
   for (const auto& box : snapshot->boxes)
-    if (box.active && box.id >= 0) {
-      cache_.orientations.emplace_back(static_cast<std::uint32_t>(box.id), box.R_base_box);
-      last_boxes_.push_back(box);
-    }
+    if (box.active && box.id >= 0) cache_.orientations.emplace_back(static_cast<std::uint32_t>(box.id), box.R_base_box);
   if (!out.tracker.accepted) {
     out.kind = FrameOutcome::Kind::kOutOfOrder;
     return out;

@@ -111,6 +111,19 @@ void BoxTracker::estimateVelocity(Track* track) const {
   track->box.angular_velocity_radps = sr / stt;
 }
 
+constraints::LiveBox BoxTracker::grown(const Track& track, double time_s) const {
+  // held where it was last seen, grown by the furthest it can have gone since (every side)
+  constraints::LiveBox out = track.box;
+  out.size_m.array() += 2 * options_.object_speed_max_mps * std::max(0.0, time_s - track.last_seen_s);
+  return out;
+}
+
+void BoxTracker::reachable(double time_s, std::vector<constraints::LiveBox>* boxes) const {
+  boxes->clear();
+  for (const Track& track : tracks_)
+    if (track.active) boxes->push_back(grown(track, time_s));
+}
+
 TrackerUpdate BoxTracker::update(const std::vector<constraints::Box>& boxes, double capture_time_s, long long sequence,
                                  constraints::ConstraintSnapshot* snapshot) {
   TrackerUpdate u;
@@ -161,9 +174,7 @@ TrackerUpdate BoxTracker::update(const std::vector<constraints::Box>& boxes, dou
         track.active = false;
         ++u.forgotten;
       } else {
-        // held where it was last seen, grown by the furthest it can have gone since (every side)
-        out = track.box;
-        out.size_m.array() += 2 * options_.object_speed_max_mps * unseen;
+        out = grown(track, capture_time_s);
         ++u.held;
         continue;
       }

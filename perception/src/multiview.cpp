@@ -184,35 +184,30 @@ bool pixelRay(const calib::CameraModel& camera, double u, double v, Eigen::Vecto
   return true;
 }
 
-// Clip t to where origin + t dir is inside the axis-aligned workspace.
-void clipToWorkspace(const constraints::Workspace& w, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double* t0,
-                     double* t1) {
+// Clips the ray o + t d (t in [*t0, *t1]) to the axis-aligned box [lo, hi].
+void clipToSlabs(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                 double* t0, double* t1) {
   for (int a = 0; a < 3; ++a) {
     if (std::abs(d[a]) < 1e-12) {
-      if (o[a] < w.min_m[a] || o[a] > w.max_m[a]) *t1 = -1;
+      if (o[a] < lo[a] || o[a] > hi[a]) *t1 = -1;
       continue;
     }
-    double ta = (w.min_m[a] - o[a]) / d[a], tb = (w.max_m[a] - o[a]) / d[a];
+    double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
     if (ta > tb) std::swap(ta, tb);
     *t0 = std::max(*t0, ta);
     *t1 = std::min(*t1, tb);
   }
 }
 
-// Clips the ray o + t d to the box (slabs in the box's frame).
+void clipToWorkspace(const constraints::Workspace& w, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double* t0,
+                     double* t1) {
+  clipToSlabs(w.min_m, w.max_m, o, d, t0, t1);
+}
+
+// The same for an oriented box, in the box's frame.
 void clipToBox(const OrientedBox& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double* t0, double* t1) {
-  const Eigen::Vector3d ol = box.R_base_box.transpose() * (o - box.center_base), dl = box.R_base_box.transpose() * d;
-  for (int a = 0; a < 3; ++a) {
-    const double h = 0.5 * box.size_m[a];
-    if (std::abs(dl[a]) < 1e-12) {
-      if (std::abs(ol[a]) > h) *t1 = -1;
-      continue;
-    }
-    double ta = (-h - ol[a]) / dl[a], tb = (h - ol[a]) / dl[a];
-    if (ta > tb) std::swap(ta, tb);
-    *t0 = std::max(*t0, ta);
-    *t1 = std::min(*t1, tb);
-  }
+  const Eigen::Matrix3d Rt = box.R_base_box.transpose();
+  clipToSlabs(-0.5 * box.size_m, 0.5 * box.size_m, Rt * (o - box.center_base), Rt * d, t0, t1);
 }
 
 // Squared distance from p (box frame) to the box of half sizes h.

@@ -16,6 +16,7 @@ namespace {
 
 using constraints::Box;
 using constraints::ConstraintSnapshot;
+using constraints::LiveBox;
 
 Box box(long long id, const Eigen::Vector3d& center, const Eigen::Matrix3d& R, const Eigen::Vector3d& size) {
   Box b;
@@ -163,6 +164,13 @@ TEST(BoxTracker, AnOccludedObjectIsHeldAndGrownByTheSpeedBound) {
   // seen again: its measured size, not the grown one
   tracker.update({box(2, {0.52, 0, 0.15}, yaw(0.3), s), box(4, {0.7, 0, 0.15}, yaw(0), s)}, 1.15, 2, &snap);
   EXPECT_LT((snap.boxes[0].size_m - s).norm(), 1e-15);
+  // where they can be 0.25 s later (live perception's regions for the visual hull): each as last
+  // seen, grown by the same bound
+  std::vector<LiveBox> regions;
+  tracker.reachable(1.4, &regions);
+  ASSERT_EQ(regions.size(), 2u);
+  for (const LiveBox& r : regions) EXPECT_LT((r.size_m - (s.array() + 2 * 0.4 * 0.25).matrix()).norm(), 1e-12);
+  EXPECT_EQ(regions[0].center_m, Eigen::Vector3d(0.52, 0, 0.15));
 }
 
 TEST(BoxTracker, RefusesFramesOutOfOrderAndRepeated) {

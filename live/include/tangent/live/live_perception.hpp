@@ -112,7 +112,6 @@ class LivePerception {
   std::vector<std::optional<Eigen::Isometry3d>> last_pose_;  // per camera, moving cameras only
   bool any_ = false;
   double last_capture_s_ = 0;
-  std::vector<constraints::LiveBox> last_boxes_;  // the active boxes of the last snapshot
 };
 
 }  // namespace tangent::live

@@ -57,6 +57,10 @@ class BoxTracker {
   TrackerUpdate update(const std::vector<constraints::Box>& boxes, double capture_time_s, long long sequence,
                        constraints::ConstraintSnapshot* snapshot);
 
+  // Where every tracked object can be at time_s: its box as last seen, grown on every side by
+  // object_speed_max_mps x the time since (the bound held boxes get). Clears *boxes first.
+  void reachable(double time_s, std::vector<constraints::LiveBox>* boxes) const;
+
  private:
   struct Observation {
     double t = 0;
@@ -73,6 +77,7 @@ class BoxTracker {
   };
   void observe(Track* track, const constraints::Box& box, double t);
   void estimateVelocity(Track* track) const;
+  constraints::LiveBox grown(const Track& track, double time_s) const;
 
   TrackerOptions options_;
   std::vector<Track> tracks_;  // one per slot
